@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// Per-camera motion extremities: |Y(t) - Y(t-1)|, Gaussian filter, threshold,
+// and the sub-pixel box of the moving columns and rows, in one pass over the
+// frame with no full-frame intermediate image.
+
+#pragma once
+
+#include "reldisp-core.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace reldisp {
+
+struct MotionSettings {
+  double blur_sigma;
+  int threshold;  // 0 = automatic
+  double noise_factor;
+  int min_pixels;
+  int border_margin;
+};
+
+class CameraMotion {
+ public:
+  void reset();
+  bool has_reference() const { return have_reference_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Throws std::bad_alloc; the frame was validated by the caller.
+  void store_reference(const ReldispPlane &frame);
+
+  // Differences frame against the stored reference (same size) and fills out.
+  // mask, when not null, receives 255 for moving pixels and 0 elsewhere.
+  void analyse(const ReldispPlane &frame, const MotionSettings &settings,
+               ReldispCameraMotion &out, uint8_t *mask, int mask_stride);
+
+ private:
+  void prepare_kernel(double sigma);
+  double estimate_noise_sigma(const ReldispPlane &frame) const;
+  double automatic_threshold(double noise_sigma, double noise_factor) const;
+
+  bool have_reference_ = false;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<uint8_t> reference_;
+
+  double kernel_sigma_ = -1.0;
+  std::vector<float> kernel_;  // 2 * radius + 1 weights, sum 1
+  int radius_ = 0;
+  double kernel_energy_ = 1.0;  // sum of squared 2D weights
+
+  // Scratch reused across frames so the hot path does not allocate.
+  std::vector<float> padded_row_;
+  std::vector<float> ring_;  // (2 * radius + 1) horizontally filtered rows
+  std::vector<float> filtered_row_;
+  std::vector<int32_t> column_count_;
+  std::vector<float> column_mass_;
+  std::vector<int32_t> row_count_;
+  std::vector<float> row_mass_;
+};
+
+// Sub-pixel extremities of a profile.  count[i] is the number of moving pixels
+// in column (row) i, mass[i] the sum of their filtered differences.  Returns
+// false when no entry reaches min_pixels.  first/last are the integer
+// extremities, lo/hi the refined edges in [i, i + 1) coordinates.
+bool profile_extremities(const int32_t *count, const float *mass, int n,
+                         int min_pixels, int search_radius, int &first,
+                         int &last, double &lo, double &hi);
+
+}  // namespace reldisp

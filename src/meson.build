@@ -1,0 +1,19 @@
+reldisp_core_sources = files(
+  'analyzer.cpp',
+  'camera-motion.cpp',
+)
+
+# Static and position independent: linked into the plugin and the tests,
+# with only the C API visible.
+reldisp_core = static_library('reldisp-core',
+  reldisp_core_sources,
+  cpp_args : ['-DRELDISP_CORE_COMPILATION'],
+  gnu_symbol_visibility : 'hidden',
+  pic : true,
+  dependencies : [opencv_dep],
+)
+
+reldisp_core_dep = declare_dependency(
+  link_with : reldisp_core,
+  include_directories : include_directories('.'),
+)

@@ -1,0 +1,217 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ *
+ * reldisp core: relative disparity from motion in two uncalibrated cameras
+ * (Searle & Green, "Relative Disparity Using Motion in Stereo Vision").
+ *
+ * A plain C API over a C++ implementation.  It knows nothing of GStreamer:
+ * frames go in as luma planes, results come out as plain structs.  No
+ * exception crosses this boundary and there is no global state, so any
+ * number of analyzers may run in one process (one thread per analyzer at a
+ * time).
+ */
+
+#ifndef RELDISP_CORE_H
+#define RELDISP_CORE_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(RELDISP_CORE_COMPILATION) && defined(__GNUC__)
+#define RELDISP_CORE_API __attribute__ ((visibility ("default")))
+#else
+#define RELDISP_CORE_API
+#endif
+
+/* The largest frame side the analyzer accepts; anything larger is refused as
+ * absurd rather than risking an allocation failure half-way through. */
+#define RELDISP_MAX_FRAME_SIDE 16384
+
+/* Result arrays are sized for several moving objects per frame; the
+ * extremity method fills the first entry. */
+#define RELDISP_MAX_OBJECTS 16
+
+typedef enum
+{
+  RELDISP_OK = 0,
+  RELDISP_ERROR_INVALID_ARGUMENT,
+  RELDISP_ERROR_INVALID_FRAME,
+  RELDISP_ERROR_SIZE_MISMATCH,
+  RELDISP_ERROR_INVALID_PARAMS,
+  RELDISP_ERROR_NO_MEMORY,
+  RELDISP_ERROR_INTERNAL
+} ReldispStatus;
+
+typedef enum
+{
+  RELDISP_CAMERA_LEFT = 0,
+  RELDISP_CAMERA_RIGHT = 1
+} ReldispCamera;
+
+/* What happened to a stereo frame. */
+typedef enum
+{
+  /* Both cameras were differenced against their previous frame. */
+  RELDISP_FRAME_ANALYSED = 0,
+  /* No previous frame yet (first frame, or after reldisp_analyzer_reset()):
+   * stored as the reference, nothing measured. */
+  RELDISP_FRAME_FIRST,
+  /* The frame size changed: the motion state was reset. */
+  RELDISP_FRAME_RESET_SIZE,
+  /* The timestamp went backwards or jumped by more than max_frame_gap_ns:
+   * differencing across the gap would be meaningless, the state was reset. */
+  RELDISP_FRAME_RESET_TIME,
+  /* One camera had no new frame (it is slower, or dropped one).  Neither
+   * camera's reference is advanced, so when both are fresh again the two
+   * differences span the same time interval. */
+  RELDISP_FRAME_STALE
+} ReldispFrameState;
+
+typedef struct
+{
+  const uint8_t *data;
+  int width;
+  int height;
+  int stride;                   /* bytes from one row to the next, >= width */
+} ReldispPlane;
+
+typedef struct
+{
+  /* Gaussian filter sigma in pixels applied to |Y(t) - Y(t-1)|; 0 = none. */
+  double blur_sigma;
+  /* Fixed threshold in grey levels on the filtered difference; 0 = automatic
+   * from the estimated sensor noise. */
+  int threshold;
+  /* Automatic threshold: this many noise standard deviations above the
+   * noise mean of the filtered difference. */
+  double noise_factor;
+  /* A column (row) counts as moving only with at least this many moving
+   * pixels, so a single noise pixel cannot move an extremity. */
+  int min_pixels;
+  /* An extremity this close (px) to the frame edge is "at the border": the
+   * object probably continues outside the view, the pair is not used. */
+  int border_margin;
+  /* The two cameras' top and bottom extremities must agree within this many
+   * pixels (after nothing else), or the motion is not the same object. */
+  double vertical_tolerance;
+  /* Camera separation in metres; 0 = unknown (no metric distance). */
+  double baseline;
+  /* Horizontal field of view in degrees; 0 = unknown (no metric distance). */
+  double hfov;
+  /* Added to every disparity (px); corrects slightly convergent cameras. */
+  double disparity_offset;
+  /* A larger jump between consecutive timestamps resets the motion state. */
+  int64_t max_frame_gap_ns;
+} ReldispParams;
+
+typedef struct
+{
+  int motion;                   /* boolean: this camera saw motion */
+  /* Box of the motion in sub-pixel coordinates: pixel column i spans
+   * [i, i + 1), so a region covering columns 10..20 has x0 = 10, x1 = 21. */
+  double x0, y0, x1, y1;
+  uint32_t moving_pixels;
+  /* Booleans: the extremity lies within border_margin px of that edge. */
+  int left_at_border;
+  int right_at_border;
+  int top_at_border;
+  int bottom_at_border;
+  /* Threshold used on the filtered difference, and the estimated standard
+   * deviation of the temporal difference noise (grey levels). */
+  double threshold;
+  double noise_sigma;
+} ReldispCameraMotion;
+
+typedef struct
+{
+  int valid;                    /* boolean: at least one conjugate pair is valid */
+  double disparity;             /* mean of the valid pairs, px */
+  int leftmost_valid;
+  int rightmost_valid;
+  double leftmost_disparity;    /* left camera x0 - right camera x0, px */
+  double rightmost_disparity;   /* left camera x1 - right camera x1, px */
+  /* (W/2) / (disparity + disparity_offset) = Z * tan(HFOV/2) / baseline:
+   * proportional to the distance.  +inf when the corrected disparity is not
+   * positive. */
+  double relative_distance;
+  int has_distance;             /* boolean: baseline and hfov were given */
+  double distance;              /* metres, when has_distance */
+  /* Left camera minus right camera, mean of the top and bottom extremity
+   * differences that are not at a border (px). */
+  double vertical_offset;
+  ReldispCameraMotion left;
+  ReldispCameraMotion right;
+} ReldispObject;
+
+typedef struct
+{
+  int64_t timestamp_ns;
+  ReldispFrameState state;
+  int width;
+  int height;
+  /* Whole-frame motion per camera, indexed by ReldispCamera. */
+  ReldispCameraMotion cameras[2];
+  /* Objects seen by both cameras; nearest valid first. */
+  uint32_t n_objects;
+  ReldispObject objects[RELDISP_MAX_OBJECTS];
+} ReldispResult;
+
+typedef struct _ReldispAnalyzer ReldispAnalyzer;
+
+RELDISP_CORE_API void reldisp_params_init_defaults (ReldispParams * params);
+
+/* Returns RELDISP_OK or RELDISP_ERROR_INVALID_PARAMS; when message is not
+ * NULL it receives a static text naming the offending field. */
+RELDISP_CORE_API ReldispStatus reldisp_params_validate (const ReldispParams *
+    params, const char **message);
+
+/* params may be NULL for the defaults.  Returns NULL on invalid params or
+ * out of memory; the reason goes to *error_message when that is not NULL
+ * (a static string). */
+RELDISP_CORE_API ReldispAnalyzer *reldisp_analyzer_new (const ReldispParams *
+    params, const char **error_message);
+
+RELDISP_CORE_API void reldisp_analyzer_free (ReldispAnalyzer * analyzer);
+
+/* Takes effect from the next frame; the motion state is kept. */
+RELDISP_CORE_API ReldispStatus reldisp_analyzer_set_params (ReldispAnalyzer *
+    analyzer, const ReldispParams * params);
+
+RELDISP_CORE_API void reldisp_analyzer_get_params (const ReldispAnalyzer *
+    analyzer, ReldispParams * params);
+
+/* Forget the previous frames (after a flush or seek). */
+RELDISP_CORE_API void reldisp_analyzer_reset (ReldispAnalyzer * analyzer);
+
+/* Analyse one stereo frame.  A camera with no new frame since the last call
+ * is passed as NULL (see RELDISP_FRAME_STALE).  On error *result is filled
+ * with an empty result and reldisp_analyzer_last_error() says why. */
+RELDISP_CORE_API ReldispStatus reldisp_analyzer_process (ReldispAnalyzer *
+    analyzer, const ReldispPlane * left, const ReldispPlane * right,
+    int64_t timestamp_ns, ReldispResult * result);
+
+/* As reldisp_analyzer_process(), and also writes each camera's motion mask
+ * (255 moving, 0 still) into the given planes of the same size (either may
+ * be NULL).  Masks are all 0 when nothing was differenced. */
+RELDISP_CORE_API ReldispStatus reldisp_analyzer_process_with_masks
+    (ReldispAnalyzer * analyzer, const ReldispPlane * left,
+    const ReldispPlane * right, int64_t timestamp_ns, uint8_t * left_mask,
+    int left_mask_stride, uint8_t * right_mask, int right_mask_stride,
+    ReldispResult * result);
+
+/* The message of the last failed call on this analyzer ("" after success). */
+RELDISP_CORE_API const char *reldisp_analyzer_last_error (const
+    ReldispAnalyzer * analyzer);
+
+RELDISP_CORE_API const char *reldisp_status_to_string (ReldispStatus status);
+
+RELDISP_CORE_API const char *reldisp_frame_state_to_string (ReldispFrameState
+    state);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RELDISP_CORE_H */

@@ -1,0 +1,21 @@
+core_test = executable('test-core',
+  files('test-core.cpp'),
+  cpp_args : ['-UG_DISABLE_ASSERT'],
+  dependencies : [reldisp_core_dep, synthetic_dep, glib_dep],
+)
+
+# One meson test per case, so failures are named and cases run in parallel.
+foreach case : [
+    'params', 'bad-input', 'size-change-resets', 'time-resets',
+    'edges-at-known-positions', 'against-reference', 'shifted-textures',
+    'static-noise', 'border', 'vertical-offset', 'distance', 'stale-camera',
+    'masks', 'independent-instances', 'no-motion', 'min-pixels',
+  ]
+  test('core/' + case, core_test,
+    args : ['--tap', '-p', '/core/' + case],
+    protocol : 'tap',
+    env : test_env,
+    timeout : 300,
+    suite : 'core',
+  )
+endforeach
