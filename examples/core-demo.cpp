@@ -7,9 +7,6 @@
 //
 //   reldisp-core-demo [--frames N] [--csv FILE]
 
-#include "reldisp-core.h"
-#include "synthetic-stereo.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +14,9 @@
 #include <cstring>
 #include <random>
 #include <vector>
+
+#include "reldisp-core.h"
+#include "synthetic-stereo.hpp"
 
 namespace {
 
@@ -96,15 +96,16 @@ int main(int argc, char **argv) {
     const double t = frame / kFps;
     const double depth = walker_depth(t);
     const double truth = focal * kBaseline / depth;
-    // A body about 0.3 m wide whose arms wave: its width changes every frame, so
-    // there is motion even when it turns round.
+    // A body about 0.3 m wide whose arms wave: its width changes every frame,
+    // so there is motion even when it turns round.
     const double half_width =
         focal * (0.12 + 0.04 * (1 + std::sin(t * 2 * kPi * 1.5))) / depth;
     const double height = std::min(focal * 1.2 / depth, kHeight * 0.8);
     const double top = (kHeight - height) / 2;
     const double centre = kWidth / 2.0;
     const synthetic::Rect in_left{centre - half_width + truth / 2, top,
-                                  centre + half_width + truth / 2, top + height};
+                                  centre + half_width + truth / 2,
+                                  top + height};
     const synthetic::Rect in_right{in_left.x0 - truth, top, in_left.x1 - truth,
                                    top + height};
     synthetic::render(left, &wall, 0, in_left, &body, 0);
@@ -116,8 +117,8 @@ int main(int argc, char **argv) {
     const ReldispPlane r{right.pixels.data(), kWidth, kHeight, right.stride};
     ReldispResult result;
     if (reldisp_analyzer_process(analyzer, &l, &r,
-                                 static_cast<int64_t>(t * 1e9), &result) !=
-        RELDISP_OK) {
+                                 static_cast<int64_t>(t * 1e9),
+                                 &result) != RELDISP_OK) {
       std::fprintf(stderr, "frame %d: %s\n", frame,
                    reldisp_analyzer_last_error(analyzer));
       reldisp_analyzer_free(analyzer);

@@ -3,18 +3,17 @@
 // The C API: validation, the stereo frame state machine and the conjugate
 // pairs.  Every entry point catches what C++ may throw.
 
-#include "camera-motion.hpp"
-#include "reldisp-core.h"
-
 #include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <exception>
 #include <limits>
 #include <new>
+#include <opencv2/core.hpp>
 #include <string>
 
-#include <opencv2/core.hpp>
+#include "camera-motion.hpp"
+#include "reldisp-core.h"
 
 struct _ReldispAnalyzer {
   ReldispParams params;
@@ -195,7 +194,7 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
       (a->cameras[0].width() != width || a->cameras[0].height() != height);
 
   if (!have_references || size_changed || time_broken) {
-    result->state = size_changed   ? RELDISP_FRAME_RESET_SIZE
+    result->state = size_changed  ? RELDISP_FRAME_RESET_SIZE
                     : time_broken ? RELDISP_FRAME_RESET_TIME
                                   : RELDISP_FRAME_FIRST;
     for (int c = 0; c < 2; c++) {
@@ -332,9 +331,8 @@ ReldispStatus reldisp_analyzer_process(ReldispAnalyzer *analyzer,
                                        const ReldispPlane *right,
                                        int64_t timestamp_ns,
                                        ReldispResult *result) {
-  return reldisp_analyzer_process_with_masks(analyzer, left, right,
-                                             timestamp_ns, nullptr, 0, nullptr,
-                                             0, result);
+  return reldisp_analyzer_process_with_masks(
+      analyzer, left, right, timestamp_ns, nullptr, 0, nullptr, 0, result);
 }
 
 const char *reldisp_analyzer_last_error(const ReldispAnalyzer *analyzer) {

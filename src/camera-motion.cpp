@@ -13,7 +13,8 @@ namespace reldisp {
 
 namespace {
 
-// Moments of |N(0, s^2)|: mean s * sqrt(2 / pi), deviation s * sqrt(1 - 2 / pi).
+// Moments of |N(0, s^2)|: mean s * sqrt(2 / pi), deviation s * sqrt(1 - 2 /
+// pi).
 constexpr double kHalfNormalMean = 0.7978845608;
 constexpr double kHalfNormalDeviation = 0.6028102749;
 // median(|N(0, s^2)|) = s * Phi^-1(0.75).
@@ -170,8 +171,7 @@ double CameraMotion::automatic_threshold(double noise_sigma,
   const double mean = kHalfNormalMean * noise_sigma;
   const double deviation =
       kHalfNormalDeviation * noise_sigma * std::sqrt(kernel_energy_);
-  return std::max(kMinimumAutomaticThreshold,
-                  mean + noise_factor * deviation);
+  return std::max(kMinimumAutomaticThreshold, mean + noise_factor * deviation);
 }
 
 void CameraMotion::analyse(const ReldispPlane &frame,
@@ -275,10 +275,9 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   const bool columns =
       profile_extremities(column_count, column_mass, w, settings.min_pixels,
                           search_radius, first_column, last_column, x0, x1);
-  const bool rows =
-      profile_extremities(row_count_.data(), row_mass_.data(), h,
-                          settings.min_pixels, search_radius, first_row,
-                          last_row, y0, y1);
+  const bool rows = profile_extremities(row_count_.data(), row_mass_.data(), h,
+                                        settings.min_pixels, search_radius,
+                                        first_row, last_row, y0, y1);
   if (!columns || !rows) return;
 
   const int margin = settings.border_margin;

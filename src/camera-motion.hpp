@@ -6,10 +6,10 @@
 
 #pragma once
 
-#include "reldisp-core.h"
-
 #include <cstdint>
 #include <vector>
+
+#include "reldisp-core.h"
 
 namespace reldisp {
 

@@ -52,9 +52,9 @@ void render(Image &image, const Texture *background, double flat_level,
       const double c = cy * overlap(x, x + 1, rect.x0, rect.x1);
       double v = bg;
       if (c > 0.0) {
-        const double fg =
-            object ? object->at(x + 0.5 - rect.x0, y + 0.5 - rect.y0)
-                   : object_level;
+        const double fg = object
+                              ? object->at(x + 0.5 - rect.x0, y + 0.5 - rect.y0)
+                              : object_level;
         v = c * fg + (1.0 - c) * bg;
       }
       row[x] = to_grey(v);

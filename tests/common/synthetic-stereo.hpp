@@ -20,9 +20,13 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, int padding = 0)
-      : width(w), height(h), stride(w + padding),
+      : width(w),
+        height(h),
+        stride(w + padding),
         pixels(static_cast<size_t>(w + padding) * h, 0) {}
-  uint8_t *row(int y) { return pixels.data() + static_cast<size_t>(y) * stride; }
+  uint8_t *row(int y) {
+    return pixels.data() + static_cast<size_t>(y) * stride;
+  }
   const uint8_t *row(int y) const {
     return pixels.data() + static_cast<size_t>(y) * stride;
   }

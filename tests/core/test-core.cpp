@@ -2,9 +2,6 @@
 //
 // Tests of the core library on synthetic frames with known geometry.
 
-#include "reldisp-core.h"
-#include "synthetic-stereo.hpp"
-
 #include <glib.h>
 
 #include <algorithm>
@@ -13,6 +10,9 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include "reldisp-core.h"
+#include "synthetic-stereo.hpp"
 
 using synthetic::Image;
 using synthetic::Rect;
@@ -182,8 +182,7 @@ void test_params_defaults_and_validation() {
       {"baseline", [](ReldispParams &q) { q.baseline = -0.1; }},
       {"hfov", [](ReldispParams &q) { q.hfov = 180.0; }},
       {"hfov", [](ReldispParams &q) { q.hfov = -5.0; }},
-      {"disparity_offset",
-       [](ReldispParams &q) { q.disparity_offset = NAN; }},
+      {"disparity_offset", [](ReldispParams &q) { q.disparity_offset = NAN; }},
       {"max_frame_gap_ns", [](ReldispParams &q) { q.max_frame_gap_ns = -1; }},
   };
   for (const Case &c : cases) {
@@ -253,9 +252,8 @@ void test_bad_input() {
   g_assert_nonnull(strstr(reldisp_analyzer_last_error(a.handle), "65x48"));
 
   uint8_t mask[64 * 48];
-  g_assert_cmpint(reldisp_analyzer_process_with_masks(a.handle, &good, &good, 0,
-                                                      mask, 10, nullptr, 0,
-                                                      &result),
+  g_assert_cmpint(reldisp_analyzer_process_with_masks(
+                      a.handle, &good, &good, 0, mask, 10, nullptr, 0, &result),
                   ==, RELDISP_ERROR_INVALID_ARGUMENT);
 
   // After all of that the analyzer still works.
@@ -356,8 +354,8 @@ void test_against_reference() {
       Image previous(width, height, padding), current(width, height, padding);
       for (int frame = 0; frame < 6; frame++) {
         const double x = 30 + 7.3 * frame;
-        synthetic::render(current, &background, 0, {x, 20, x + 40, 70},
-                          &object, 0);
+        synthetic::render(current, &background, 0, {x, 20, x + 40, 70}, &object,
+                          0);
         synthetic::add_noise(current, 2.0, rng);
         const ReldispResult r = a.process(current, current, frame * kFrameNs);
         if (frame > 0) {
@@ -371,9 +369,9 @@ void test_against_reference() {
           g_assert_cmpfloat_with_epsilon(m.y0, ref.y0, kReferenceTolerance);
           g_assert_cmpfloat_with_epsilon(m.y1, ref.y1, kReferenceTolerance);
           // A handful of pixels within float rounding of the threshold.
-          g_assert_cmpint(std::labs(static_cast<long>(m.moving_pixels) -
-                                    ref.moving),
-                          <=, 3);
+          g_assert_cmpint(
+              std::labs(static_cast<long>(m.moving_pixels) - ref.moving), <=,
+              3);
         }
         previous = current;
       }
@@ -388,7 +386,8 @@ void test_shifted_textures() {
   Texture wall(21, 100, 50, 10), object(22, 150, 60, 6);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (double disparity : {2.0, 3.4, 6.5, 10.0, 17.25, 33.0, 50.5, 75.0, 100.0}) {
+  for (double disparity :
+       {2.0, 3.4, 6.5, 10.0, 17.25, 33.0, 50.5, 75.0, 100.0}) {
     Analyzer a;
     Image left(width, height), right(width, height);
     std::vector<double> errors;
@@ -533,7 +532,8 @@ void test_distance_formulas() {
   Image left(width, height), right(width, height);
   for (int frame = 0; frame < 2; frame++) {
     const double x = 100 + 5 * frame;
-    synthetic::render(left, nullptr, 60, {x + 20, 30, x + 80, 90}, nullptr, 200);
+    synthetic::render(left, nullptr, 60, {x + 20, 30, x + 80, 90}, nullptr,
+                      200);
     synthetic::render(right, nullptr, 60, {x, 30, x + 60, 90}, nullptr, 200);
     const ReldispResult r = a.process(left, right, frame * kFrameNs);
     if (frame == 0) continue;
@@ -605,10 +605,10 @@ void test_masks() {
   reldisp_analyzer_process_with_masks(a.handle, &b, &b, 0, mask.data(), stride,
                                       nullptr, 0, &r);
   g_assert_cmpint(mask[0], ==, 0);
-  g_assert_cmpint(reldisp_analyzer_process_with_masks(a.handle, &c, &c,
-                                                      kFrameNs, mask.data(),
-                                                      stride, nullptr, 0, &r),
-                  ==, RELDISP_OK);
+  g_assert_cmpint(
+      reldisp_analyzer_process_with_masks(a.handle, &c, &c, kFrameNs,
+                                          mask.data(), stride, nullptr, 0, &r),
+      ==, RELDISP_OK);
   long set = 0;
   for (int y = 0; y < height; y++)
     for (int x = 0; x < width; x++) set += mask[y * stride + x] == 255;
@@ -626,8 +626,8 @@ void test_independent_instances() {
   auto run = [&](Analyzer &a, int frame, double disparity) {
     Image left(width, height), right(width, height);
     const double x = 40 + 6 * frame;
-    synthetic::render(left, nullptr, 90, {x + disparity, 20, x + disparity + 50, 80},
-                      &object, 0);
+    synthetic::render(left, nullptr, 90,
+                      {x + disparity, 20, x + disparity + 50, 80}, &object, 0);
     synthetic::render(right, nullptr, 90, {x, 20, x + 50, 80}, &object, 0);
     return a.process(left, right, frame * kFrameNs);
   };
