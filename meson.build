@@ -34,7 +34,16 @@ endif
 
 glib_dep = dependency('glib-2.0', version : '>= 2.74')
 
+gst_req = '>= 1.22.0'
+api_version = '1.0'
+lib_version = '0.1.0'
+lib_soversion = '0'
+plugins_install_dir = get_option('libdir') / 'gstreamer-' + api_version
+top_incdir = include_directories('.')
+pkgconfig = import('pkgconfig')
+
 subdir('src')
+subdir('gst')
 subdir('tests/common')
 if get_option('tests').allowed()
   subdir('tests')

@@ -114,15 +114,10 @@ void fill_object(const ReldispParams &p, int width,
   object.valid = pairs > 0;
   object.disparity = pairs ? sum / pairs : 0.0;
 
-  const double corrected = object.disparity + p.disparity_offset;
-  const double half_width = width * 0.5;
-  const double inf = std::numeric_limits<double>::infinity();
-  object.relative_distance = corrected > 0.0 ? half_width / corrected : inf;
-  object.has_distance = p.baseline > 0.0 && p.hfov > 0.0;
-  if (object.has_distance) {
-    const double focal = half_width / std::tan(p.hfov * kPi / 360.0);
-    object.distance = corrected > 0.0 ? focal * p.baseline / corrected : inf;
-  }
+  object.has_distance =
+      reldisp_distance_from_disparity(&p, width, object.disparity,
+                                      &object.relative_distance,
+                                      &object.distance);
 }
 
 void clear_mask(uint8_t *mask, int stride, int width, int height) {
@@ -338,6 +333,26 @@ ReldispStatus reldisp_analyzer_process(ReldispAnalyzer *analyzer,
 const char *reldisp_analyzer_last_error(const ReldispAnalyzer *analyzer) {
   if (!analyzer) return "analyzer is NULL";
   return analyzer->last_error.c_str();
+}
+
+int reldisp_distance_from_disparity(const ReldispParams *params, int width,
+                                    double disparity, double *relative_distance,
+                                    double *distance) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double corrected =
+      disparity + (params ? params->disparity_offset : 0.0);
+  const double half_width = width * 0.5;
+  const bool metric = params && params->baseline > 0.0 && params->hfov > 0.0;
+  if (relative_distance)
+    *relative_distance = corrected > 0.0 ? half_width / corrected : inf;
+  if (distance) {
+    *distance = 0.0;
+    if (metric) {
+      const double focal = half_width / std::tan(params->hfov * kPi / 360.0);
+      *distance = corrected > 0.0 ? focal * params->baseline / corrected : inf;
+    }
+  }
+  return metric;
 }
 
 const char *reldisp_status_to_string(ReldispStatus status) {

@@ -1,5 +1,6 @@
 reldisp_core_sources = files(
   'analyzer.cpp',
+  'canvas.cpp',
   'camera-motion.cpp',
 )
 

@@ -205,6 +205,14 @@ RELDISP_CORE_API ReldispStatus reldisp_analyzer_process_with_masks
 RELDISP_CORE_API const char *reldisp_analyzer_last_error (const
     ReldispAnalyzer * analyzer);
 
+/* The relative and metric distances of a disparity (px) in a frame of the
+ * given width, as the analyzer computes them.  Returns whether the metric
+ * distance is known (baseline and hfov set); values are +inf when the
+ * corrected disparity is not positive. */
+RELDISP_CORE_API int reldisp_distance_from_disparity (const ReldispParams *
+    params, int width, double disparity, double *relative_distance,
+    double *distance);
+
 RELDISP_CORE_API const char *reldisp_status_to_string (ReldispStatus status);
 
 RELDISP_CORE_API const char *reldisp_frame_state_to_string (ReldispFrameState

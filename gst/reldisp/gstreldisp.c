@@ -1,0 +1,1534 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ *
+ * reldisp: relative disparity from motion in two uncalibrated cameras.
+ */
+
+/**
+ * SECTION:element-reldisp
+ * @title: reldisp
+ *
+ * Measures how near a moving object is from two ordinary, uncalibrated
+ * cameras, with the method of Searle & Green, "Relative Disparity Using
+ * Motion in Stereo Vision": in each camera the absolute difference of
+ * consecutive frames is Gaussian-filtered and thresholded; the left-most
+ * moving points of the two cameras form a conjugate pair, likewise the
+ * right-most, and their horizontal difference is the relative disparity
+ * (larger = nearer).  With #GstRelDisp:baseline and #GstRelDisp:hfov it is
+ * turned into a distance in metres.
+ *
+ * The element has two Always sink pads, `sink_left` and `sink_right`, whose
+ * buffers are paired by running time.  When one camera is slower, the
+ * aggregator repeats its last buffer; a repeat is never differenced against
+ * itself: that frame reports `state` "stale" and valid = FALSE, and neither
+ * camera's reference frame advances, so that the next difference spans the
+ * same interval in both cameras.
+ *
+ * The output is the annotated picture (#GstRelDisp:output), with a
+ * #GstRelDispMeta (from `<gst/reldisp/reldisp.h>`, pkg-config
+ * `gstreamer-reldisp-1.0`), a #GstCustomMeta named "GstRelDispCustomMeta"
+ * holding the message structure (for Python), and one
+ * #GstVideoRegionOfInterestMeta per camera that saw motion (types
+ * "reldisp-left" and "reldisp-right", in output-frame coordinates).
+ *
+ * ## Element messages
+ *
+ * With #GstRelDisp:post-messages, an element message named "reldisp" is
+ * posted for each output frame (or each #GstRelDisp:message-interval):
+ *
+ * - `timestamp`, `stream-time`, `running-time`, `duration` (guint64): of the
+ *   output buffer (of the first one and of the whole interval when
+ *   summarising)
+ * - `valid` (gboolean): at least one conjugate pair was measured
+ * - `disparity` (gdouble): mean of the valid pairs, camera pixels
+ * - `leftmost-valid`, `rightmost-valid` (gboolean)
+ * - `leftmost-disparity`, `rightmost-disparity` (gdouble): left camera's
+ *   extremity minus the right camera's
+ * - `relative-distance` (gdouble): (W/2) / (disparity + disparity-offset) =
+ *   Z tan(HFOV/2) / baseline, proportional to the distance
+ * - `distance` (gdouble, metres): only when baseline and hfov are both set
+ * - `left-box`, `right-box` (GstValueArray of 4 gdouble: x0, y0, x1, y1 in
+ *   that camera's pixels): only when that camera saw motion
+ * - `vertical-offset` (gdouble): left minus right top/bottom extremities
+ * - `left-motion`, `right-motion` (gboolean): each camera saw motion
+ * - `state` (string): "analysed", "first", "stale", "reset-size",
+ *   "reset-time" or, for a summary, "summary"
+ *
+ * A summary (#GstRelDisp:message-interval > 0) also has `frames` and
+ * `valid-frames` (guint); its disparities are the means over the frames of
+ * the interval where that value was valid, its distances are computed from
+ * the mean disparity, and its boxes are the last ones seen.
+ *
+ * ## Example launch lines
+ * |[
+ * gst-launch-1.0 videotestsrc pattern=ball ! video/x-raw,width=648,height=480 ! tee name=t \
+ *   t. ! queue ! videocrop right=8 ! r.sink_left \
+ *   t. ! queue ! videocrop left=8 ! r.sink_right \
+ *   reldisp name=r ! videoconvert ! autovideosink
+ * ]| One moving ball seen by two virtual cameras whose views are 8 pixels
+ * apart: the annotation shows a disparity of 8 px.
+ * |[
+ * gst-launch-1.0 -m videotestsrc pattern=ball num-buffers=100 ! video/x-raw,width=648,height=480 ! tee name=t \
+ *   t. ! queue ! videocrop right=8 ! r.sink_left \
+ *   t. ! queue ! videocrop left=8 ! r.sink_right \
+ *   reldisp name=r baseline=0.08 hfov=60 output=left ! fakesink
+ * ]| The same with the bus messages printed, a distance in metres, and only
+ * the left view.
+ * |[
+ * gst-launch-1.0 v4l2src device=/dev/video0 ! video/x-raw,width=640,height=480,framerate=30/1 ! r.sink_left \
+ *   v4l2src device=/dev/video2 ! video/x-raw,width=640,height=480,framerate=30/1 ! r.sink_right \
+ *   reldisp name=r baseline=0.08 hfov=60 ! videoconvert ! autovideosink
+ * ]| Two USB cameras 8 cm apart, side by side in a window.
+ */
+
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <math.h>
+#include <string.h>
+
+#include <gst/video/video.h>
+
+#include "gstreldisp.h"
+#include "reldisp.h"
+#include "reldisp-canvas.h"
+#include "reldisp-core.h"
+
+GST_DEBUG_CATEGORY_STATIC (gst_reldisp_debug);
+#define GST_CAT_DEFAULT gst_reldisp_debug
+
+#define DEFAULT_THRESHOLD 0
+#define DEFAULT_BLUR_SIGMA 1.0
+#define DEFAULT_MIN_PIXELS 4
+#define DEFAULT_BORDER_MARGIN 2
+#define DEFAULT_VERTICAL_TOLERANCE 12.0
+#define DEFAULT_NOISE_FACTOR 8.0
+#define DEFAULT_BASELINE 0.0
+#define DEFAULT_HFOV 0.0
+#define DEFAULT_DISPARITY_OFFSET 0.0
+#define DEFAULT_OUTPUT GST_RELDISP_OUTPUT_SIDE_BY_SIDE
+#define DEFAULT_ANNOTATE TRUE
+#define DEFAULT_POST_MESSAGES TRUE
+#define DEFAULT_MESSAGE_INTERVAL 0
+
+#define MAX_HFOV 179.0
+
+enum
+{
+  PROP_0,
+  PROP_THRESHOLD,
+  PROP_BLUR_SIGMA,
+  PROP_MIN_PIXELS,
+  PROP_BORDER_MARGIN,
+  PROP_VERTICAL_TOLERANCE,
+  PROP_NOISE_FACTOR,
+  PROP_BASELINE,
+  PROP_HFOV,
+  PROP_DISPARITY_OFFSET,
+  PROP_OUTPUT,
+  PROP_ANNOTATE,
+  PROP_POST_MESSAGES,
+  PROP_MESSAGE_INTERVAL,
+};
+
+#define ANALYSIS_FORMATS "{ GRAY8, I420, YV12, NV12, NV21, Y42B, Y444, " \
+  "YUY2, UYVY, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR }"
+#define OUTPUT_FORMATS "{ I420, YV12, NV12, NV21, Y42B, Y444, GRAY8, " \
+  "RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR }"
+
+static GstStaticPadTemplate sink_left_template =
+GST_STATIC_PAD_TEMPLATE ("sink_left", GST_PAD_SINK, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS (GST_VIDEO_CAPS_MAKE (ANALYSIS_FORMATS)));
+
+static GstStaticPadTemplate sink_right_template =
+GST_STATIC_PAD_TEMPLATE ("sink_right", GST_PAD_SINK, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS (GST_VIDEO_CAPS_MAKE (ANALYSIS_FORMATS)));
+
+static GstStaticPadTemplate src_template =
+GST_STATIC_PAD_TEMPLATE ("src", GST_PAD_SRC, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS (GST_VIDEO_CAPS_MAKE (OUTPUT_FORMATS)));
+
+/* Property values; read and written under the object lock, copied once per
+ * frame. */
+typedef struct
+{
+  gint threshold;
+  gdouble blur_sigma;
+  guint min_pixels;
+  guint border_margin;
+  gdouble vertical_tolerance;
+  gdouble noise_factor;
+  gdouble baseline;
+  gdouble hfov;
+  gdouble disparity_offset;
+  GstRelDispOutput output;
+  gboolean annotate;
+  gboolean post_messages;
+  guint64 message_interval;
+} GstRelDispSettings;
+
+/* Sums over a message interval. */
+typedef struct
+{
+  guint frames;
+  guint valid_frames;
+  GstClockTime first_pts;
+  GstClockTime first_running_time;
+  GstClockTime end_pts;
+  gdouble disparity_sum;
+  guint leftmost_count;
+  gdouble leftmost_sum;
+  guint rightmost_count;
+  gdouble rightmost_sum;
+  guint offset_count;
+  gdouble offset_sum;
+  gboolean have_box[2];
+  gdouble box[2][4];
+  gint width;
+} GstRelDispSummary;
+
+/* Streaming state: touched only from the aggregator's streaming thread
+ * (aggregate_frames, flush) and from start/stop when no streaming happens. */
+typedef struct
+{
+  ReldispAnalyzer *analyzer;
+  /* Identity of the last buffer analysed per camera; never dereferenced. */
+  gconstpointer last_buffer[2];
+  GstClockTime last_pts[2];
+  /* Luma extracted from packed formats, and the motion masks. */
+  guint8 *luma[2];
+  gsize luma_size[2];
+  guint8 *mask[2];
+  gsize mask_size[2];
+  GstRelDispSummary summary;
+} GstRelDispState;
+
+struct _GstRelDisp
+{
+  GstVideoAggregator parent;
+
+  /* The two Always pads, owned by the element. */
+  GstVideoAggregatorPad *pads[2];
+
+  /* Protected by the object lock. */
+  GstRelDispSettings settings;
+
+  GstRelDispState state;
+};
+
+#define gst_reldisp_parent_class parent_class
+G_DEFINE_TYPE_WITH_CODE (GstRelDisp, gst_reldisp, GST_TYPE_VIDEO_AGGREGATOR,
+    GST_DEBUG_CATEGORY_INIT (gst_reldisp_debug, "reldisp", 0,
+        "relative disparity from motion"))
+GST_ELEMENT_REGISTER_DEFINE (reldisp, "reldisp", GST_RANK_NONE,
+    GST_TYPE_RELDISP)
+
+GType
+gst_reldisp_output_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_RELDISP_OUTPUT_SIDE_BY_SIDE, "Both views, left then right",
+        "side-by-side"},
+    {GST_RELDISP_OUTPUT_LEFT, "The left view", "left"},
+    {GST_RELDISP_OUTPUT_RIGHT, "The right view", "right"},
+    {GST_RELDISP_OUTPUT_MOTION, "The two motion masks side by side",
+        "motion"},
+    {0, NULL, NULL}
+  };
+
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstRelDispOutput", values);
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
+static void gst_reldisp_finalize (GObject * object);
+static void gst_reldisp_set_property (GObject * object, guint prop_id,
+    const GValue * value, GParamSpec * pspec);
+static void gst_reldisp_get_property (GObject * object, guint prop_id,
+    GValue * value, GParamSpec * pspec);
+static gboolean gst_reldisp_start (GstAggregator * agg);
+static gboolean gst_reldisp_stop (GstAggregator * agg);
+static GstFlowReturn gst_reldisp_flush (GstAggregator * agg);
+static GstCaps *gst_reldisp_fixate_src_caps (GstAggregator * agg,
+    GstCaps * caps);
+static GstCaps *gst_reldisp_update_caps (GstVideoAggregator * vagg,
+    GstCaps * caps);
+static GstFlowReturn gst_reldisp_aggregate_frames (GstVideoAggregator * vagg,
+    GstBuffer * outbuf);
+
+static void
+gst_reldisp_class_init (GstRelDispClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstAggregatorClass *agg_class = GST_AGGREGATOR_CLASS (klass);
+  GstVideoAggregatorClass *vagg_class = GST_VIDEO_AGGREGATOR_CLASS (klass);
+
+  gobject_class->finalize = gst_reldisp_finalize;
+  gobject_class->set_property = gst_reldisp_set_property;
+  gobject_class->get_property = gst_reldisp_get_property;
+
+  /**
+   * GstRelDisp:threshold:
+   *
+   * Threshold on the filtered frame difference, in grey levels; 0 chooses
+   * it automatically from the estimated sensor noise of each camera.
+   */
+  g_object_class_install_property (gobject_class, PROP_THRESHOLD,
+      g_param_spec_int ("threshold", "Threshold",
+          "Motion threshold on the filtered frame difference in grey levels "
+          "(0 = automatic from the sensor noise)", 0, 255, DEFAULT_THRESHOLD,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:blur-sigma:
+   *
+   * Sigma of the Gaussian filter applied to the frame difference.
+   */
+  g_object_class_install_property (gobject_class, PROP_BLUR_SIGMA,
+      g_param_spec_double ("blur-sigma", "Blur sigma",
+          "Sigma in pixels of the Gaussian filter on the frame difference "
+          "(0 = no filter)", 0.0, 20.0, DEFAULT_BLUR_SIGMA,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:min-pixels:
+   *
+   * A column (row) counts as moving only when it holds at least this many
+   * moving pixels, so one noise pixel cannot move an extremity.
+   */
+  g_object_class_install_property (gobject_class, PROP_MIN_PIXELS,
+      g_param_spec_uint ("min-pixels", "Minimum pixels",
+          "Moving pixels a column or row needs to count as moving", 1,
+          RELDISP_MAX_FRAME_SIDE, DEFAULT_MIN_PIXELS,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:border-margin:
+   *
+   * An extremity this close to the frame edge is not used: the object
+   * probably continues outside the view.
+   */
+  g_object_class_install_property (gobject_class, PROP_BORDER_MARGIN,
+      g_param_spec_uint ("border-margin", "Border margin",
+          "Extremities within this many pixels of the frame edge are not "
+          "used", 0, RELDISP_MAX_FRAME_SIDE, DEFAULT_BORDER_MARGIN,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:vertical-tolerance:
+   *
+   * How far apart (px) the two cameras' top and bottom extremities may be
+   * for the motion to count as the same object.
+   */
+  g_object_class_install_property (gobject_class, PROP_VERTICAL_TOLERANCE,
+      g_param_spec_double ("vertical-tolerance", "Vertical tolerance",
+          "Largest difference in pixels between the cameras' top and bottom "
+          "extremities for the same object", 0.0, RELDISP_MAX_FRAME_SIDE,
+          DEFAULT_VERTICAL_TOLERANCE,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:noise-factor:
+   *
+   * With the automatic threshold: how many noise deviations above the noise
+   * mean the threshold lies.
+   */
+  g_object_class_install_property (gobject_class, PROP_NOISE_FACTOR,
+      g_param_spec_double ("noise-factor", "Noise factor",
+          "Automatic threshold: noise deviations above the noise mean", 0.5,
+          100.0, DEFAULT_NOISE_FACTOR,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:baseline:
+   *
+   * Distance between the two cameras in metres; with #GstRelDisp:hfov it
+   * gives the distance in metres.
+   */
+  g_object_class_install_property (gobject_class, PROP_BASELINE,
+      g_param_spec_double ("baseline", "Baseline",
+          "Distance between the cameras in metres (0 = unknown)", 0.0, 1000.0,
+          DEFAULT_BASELINE,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:hfov:
+   *
+   * Horizontal field of view of the cameras in degrees.
+   */
+  g_object_class_install_property (gobject_class, PROP_HFOV,
+      g_param_spec_double ("hfov", "Horizontal field of view",
+          "Horizontal field of view of the cameras in degrees (0 = unknown)",
+          0.0, MAX_HFOV, DEFAULT_HFOV,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:disparity-offset:
+   *
+   * Added to every disparity: corrects slightly convergent (toed-in)
+   * cameras, which shift every disparity by a constant.
+   */
+  g_object_class_install_property (gobject_class, PROP_DISPARITY_OFFSET,
+      g_param_spec_double ("disparity-offset", "Disparity offset",
+          "Pixels added to every disparity to correct convergent cameras",
+          -RELDISP_MAX_FRAME_SIDE, RELDISP_MAX_FRAME_SIDE,
+          DEFAULT_DISPARITY_OFFSET,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:output:
+   *
+   * What the source pad outputs; changing it while playing renegotiates.
+   */
+  g_object_class_install_property (gobject_class, PROP_OUTPUT,
+      g_param_spec_enum ("output", "Output", "What to output",
+          GST_TYPE_RELDISP_OUTPUT, DEFAULT_OUTPUT,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:annotate:
+   *
+   * Draw the extremities (vertical lines), the motion boxes and a label with
+   * the disparity and distance on the output.
+   */
+  g_object_class_install_property (gobject_class, PROP_ANNOTATE,
+      g_param_spec_boolean ("annotate", "Annotate",
+          "Draw extremities, motion boxes and the measurement on the output",
+          DEFAULT_ANNOTATE,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:post-messages:
+   *
+   * Post a "reldisp" element message per frame or per interval.
+   */
+  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean ("post-messages", "Post messages",
+          "Post a \"reldisp\" element message with the measurement",
+          DEFAULT_POST_MESSAGES,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:message-interval:
+   *
+   * 0 posts a message per output frame; otherwise one message summarises
+   * each interval of this many nanoseconds of running time.
+   */
+  g_object_class_install_property (gobject_class, PROP_MESSAGE_INTERVAL,
+      g_param_spec_uint64 ("message-interval", "Message interval",
+          "Nanoseconds summarised by one message (0 = one per frame)", 0,
+          G_MAXUINT64, DEFAULT_MESSAGE_INTERVAL,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          G_PARAM_STATIC_STRINGS));
+
+  gst_element_class_add_static_pad_template_with_gtype (element_class,
+      &sink_left_template, GST_TYPE_VIDEO_AGGREGATOR_CONVERT_PAD);
+  gst_element_class_add_static_pad_template_with_gtype (element_class,
+      &sink_right_template, GST_TYPE_VIDEO_AGGREGATOR_CONVERT_PAD);
+  gst_element_class_add_static_pad_template_with_gtype (element_class,
+      &src_template, GST_TYPE_AGGREGATOR_PAD);
+
+  gst_element_class_set_static_metadata (element_class,
+      "Relative disparity from motion", "Filter/Analyzer/Video",
+      "Measures how near moving objects are from two uncalibrated cameras",
+      "gst-reldisp developers");
+
+  agg_class->start = GST_DEBUG_FUNCPTR (gst_reldisp_start);
+  agg_class->stop = GST_DEBUG_FUNCPTR (gst_reldisp_stop);
+  agg_class->flush = GST_DEBUG_FUNCPTR (gst_reldisp_flush);
+  agg_class->fixate_src_caps = GST_DEBUG_FUNCPTR (gst_reldisp_fixate_src_caps);
+  vagg_class->update_caps = GST_DEBUG_FUNCPTR (gst_reldisp_update_caps);
+  vagg_class->aggregate_frames =
+      GST_DEBUG_FUNCPTR (gst_reldisp_aggregate_frames);
+
+  gst_type_mark_as_plugin_api (GST_TYPE_RELDISP_OUTPUT, 0);
+
+  /* Registered here so that a pipeline can read the metas as soon as the
+   * element exists. */
+  gst_reldisp_meta_get_info ();
+  gst_reldisp_custom_meta_get_info ();
+}
+
+static GstVideoAggregatorPad *
+add_always_pad (GstRelDisp * self, const gchar * name)
+{
+  GstElementClass *klass = GST_ELEMENT_GET_CLASS (self);
+  GstPadTemplate *templ = gst_element_class_get_pad_template (klass, name);
+  GstPad *pad = g_object_new (GST_TYPE_VIDEO_AGGREGATOR_CONVERT_PAD,
+      "name", name, "direction", GST_PAD_SINK, "template", templ, NULL);
+
+  gst_element_add_pad (GST_ELEMENT (self), pad);
+  return GST_VIDEO_AGGREGATOR_PAD (pad);
+}
+
+static void
+gst_reldisp_init (GstRelDisp * self)
+{
+  GstRelDispSettings *s = &self->settings;
+
+  s->threshold = DEFAULT_THRESHOLD;
+  s->blur_sigma = DEFAULT_BLUR_SIGMA;
+  s->min_pixels = DEFAULT_MIN_PIXELS;
+  s->border_margin = DEFAULT_BORDER_MARGIN;
+  s->vertical_tolerance = DEFAULT_VERTICAL_TOLERANCE;
+  s->noise_factor = DEFAULT_NOISE_FACTOR;
+  s->baseline = DEFAULT_BASELINE;
+  s->hfov = DEFAULT_HFOV;
+  s->disparity_offset = DEFAULT_DISPARITY_OFFSET;
+  s->output = DEFAULT_OUTPUT;
+  s->annotate = DEFAULT_ANNOTATE;
+  s->post_messages = DEFAULT_POST_MESSAGES;
+  s->message_interval = DEFAULT_MESSAGE_INTERVAL;
+
+  self->pads[RELDISP_CAMERA_LEFT] = add_always_pad (self, "sink_left");
+  self->pads[RELDISP_CAMERA_RIGHT] = add_always_pad (self, "sink_right");
+}
+
+static void
+free_state (GstRelDispState * state)
+{
+  gint c;
+
+  g_clear_pointer (&state->analyzer, reldisp_analyzer_free);
+  for (c = 0; c < 2; c++) {
+    g_clear_pointer (&state->luma[c], g_free);
+    state->luma_size[c] = 0;
+    g_clear_pointer (&state->mask[c], g_free);
+    state->mask_size[c] = 0;
+  }
+}
+
+static void
+gst_reldisp_finalize (GObject * object)
+{
+  GstRelDisp *self = GST_RELDISP (object);
+
+  free_state (&self->state);
+  G_OBJECT_CLASS (parent_class)->finalize (object);
+}
+
+static void
+gst_reldisp_set_property (GObject * object, guint prop_id,
+    const GValue * value, GParamSpec * pspec)
+{
+  GstRelDisp *self = GST_RELDISP (object);
+  GstRelDispSettings *s = &self->settings;
+  gboolean reconfigure = FALSE;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_THRESHOLD:
+      s->threshold = g_value_get_int (value);
+      break;
+    case PROP_BLUR_SIGMA:
+      s->blur_sigma = g_value_get_double (value);
+      break;
+    case PROP_MIN_PIXELS:
+      s->min_pixels = g_value_get_uint (value);
+      break;
+    case PROP_BORDER_MARGIN:
+      s->border_margin = g_value_get_uint (value);
+      break;
+    case PROP_VERTICAL_TOLERANCE:
+      s->vertical_tolerance = g_value_get_double (value);
+      break;
+    case PROP_NOISE_FACTOR:
+      s->noise_factor = g_value_get_double (value);
+      break;
+    case PROP_BASELINE:
+      s->baseline = g_value_get_double (value);
+      break;
+    case PROP_HFOV:
+      s->hfov = g_value_get_double (value);
+      break;
+    case PROP_DISPARITY_OFFSET:
+      s->disparity_offset = g_value_get_double (value);
+      break;
+    case PROP_OUTPUT:{
+      GstRelDispOutput output = g_value_get_enum (value);
+
+      reconfigure = output != s->output;
+      s->output = output;
+      break;
+    }
+    case PROP_ANNOTATE:
+      s->annotate = g_value_get_boolean (value);
+      break;
+    case PROP_POST_MESSAGES:
+      s->post_messages = g_value_get_boolean (value);
+      break;
+    case PROP_MESSAGE_INTERVAL:
+      s->message_interval = g_value_get_uint64 (value);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+
+  /* The output size depends on the output mode. */
+  if (reconfigure)
+    gst_pad_mark_reconfigure (GST_AGGREGATOR_SRC_PAD (self));
+}
+
+static void
+gst_reldisp_get_property (GObject * object, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GstRelDisp *self = GST_RELDISP (object);
+  GstRelDispSettings *s = &self->settings;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_THRESHOLD:
+      g_value_set_int (value, s->threshold);
+      break;
+    case PROP_BLUR_SIGMA:
+      g_value_set_double (value, s->blur_sigma);
+      break;
+    case PROP_MIN_PIXELS:
+      g_value_set_uint (value, s->min_pixels);
+      break;
+    case PROP_BORDER_MARGIN:
+      g_value_set_uint (value, s->border_margin);
+      break;
+    case PROP_VERTICAL_TOLERANCE:
+      g_value_set_double (value, s->vertical_tolerance);
+      break;
+    case PROP_NOISE_FACTOR:
+      g_value_set_double (value, s->noise_factor);
+      break;
+    case PROP_BASELINE:
+      g_value_set_double (value, s->baseline);
+      break;
+    case PROP_HFOV:
+      g_value_set_double (value, s->hfov);
+      break;
+    case PROP_DISPARITY_OFFSET:
+      g_value_set_double (value, s->disparity_offset);
+      break;
+    case PROP_OUTPUT:
+      g_value_set_enum (value, s->output);
+      break;
+    case PROP_ANNOTATE:
+      g_value_set_boolean (value, s->annotate);
+      break;
+    case PROP_POST_MESSAGES:
+      g_value_set_boolean (value, s->post_messages);
+      break;
+    case PROP_MESSAGE_INTERVAL:
+      g_value_set_uint64 (value, s->message_interval);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+reset_summary (GstRelDispSummary * summary)
+{
+  memset (summary, 0, sizeof (*summary));
+  summary->first_pts = GST_CLOCK_TIME_NONE;
+  summary->first_running_time = GST_CLOCK_TIME_NONE;
+  summary->end_pts = GST_CLOCK_TIME_NONE;
+}
+
+static void
+reset_stream_state (GstRelDispState * state)
+{
+  gint c;
+
+  if (state->analyzer)
+    reldisp_analyzer_reset (state->analyzer);
+  for (c = 0; c < 2; c++) {
+    state->last_buffer[c] = NULL;
+    state->last_pts[c] = GST_CLOCK_TIME_NONE;
+  }
+  reset_summary (&state->summary);
+}
+
+static gboolean
+gst_reldisp_start (GstAggregator * agg)
+{
+  GstRelDisp *self = GST_RELDISP (agg);
+  const gchar *why = NULL;
+
+  free_state (&self->state);
+  self->state.analyzer = reldisp_analyzer_new (NULL, &why);
+  if (!self->state.analyzer) {
+    GST_ELEMENT_ERROR (self, RESOURCE, FAILED,
+        ("Could not create the disparity analyzer: %s", why),
+        ("reldisp_analyzer_new() failed: %s", why));
+    return FALSE;
+  }
+  reset_stream_state (&self->state);
+  return GST_AGGREGATOR_CLASS (parent_class)->start (agg);
+}
+
+static gboolean
+gst_reldisp_stop (GstAggregator * agg)
+{
+  GstRelDisp *self = GST_RELDISP (agg);
+  gboolean ret = GST_AGGREGATOR_CLASS (parent_class)->stop (agg);
+
+  free_state (&self->state);
+  return ret;
+}
+
+static GstFlowReturn
+gst_reldisp_flush (GstAggregator * agg)
+{
+  GstRelDisp *self = GST_RELDISP (agg);
+
+  /* No difference is ever taken across a flush (a seek). */
+  reset_stream_state (&self->state);
+  return GST_AGGREGATOR_CLASS (parent_class)->flush (agg);
+}
+
+/* The two pads' negotiated sizes; FALSE when either is not known yet. */
+static gboolean
+get_input_sizes (GstRelDisp * self, gint widths[2], gint heights[2])
+{
+  gint c;
+  gboolean known = TRUE;
+
+  GST_OBJECT_LOCK (self);
+  for (c = 0; c < 2; c++) {
+    GstVideoInfo *info = &self->pads[c]->info;
+
+    widths[c] = info->finfo ? GST_VIDEO_INFO_WIDTH (info) : 0;
+    heights[c] = info->finfo ? GST_VIDEO_INFO_HEIGHT (info) : 0;
+    known = known && widths[c] > 0 && heights[c] > 0;
+  }
+  GST_OBJECT_UNLOCK (self);
+  return known;
+}
+
+static void
+post_size_mismatch (GstRelDisp * self, const gchar * where, gint widths[2],
+    gint heights[2])
+{
+  GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
+      ("The two cameras have different frame sizes: left %dx%d, right %dx%d. "
+          "Add videoscale (and a capsfilter with one size) before reldisp so "
+          "that both are the same.", widths[0], heights[0], widths[1],
+          heights[1]),
+      ("%s: sink_left is %dx%d but sink_right is %dx%d", where, widths[0],
+          heights[0], widths[1], heights[1]));
+}
+
+static GstCaps *
+gst_reldisp_update_caps (GstVideoAggregator * vagg, GstCaps * caps)
+{
+  GstRelDisp *self = GST_RELDISP (vagg);
+  gint widths[2], heights[2];
+
+  if (get_input_sizes (self, widths, heights) &&
+      (widths[0] != widths[1] || heights[0] != heights[1])) {
+    post_size_mismatch (self, "update_caps", widths, heights);
+    return NULL;
+  }
+  return GST_VIDEO_AGGREGATOR_CLASS (parent_class)->update_caps (vagg, caps);
+}
+
+static GstCaps *
+gst_reldisp_fixate_src_caps (GstAggregator * agg, GstCaps * caps)
+{
+  GstRelDisp *self = GST_RELDISP (agg);
+  gint widths[2], heights[2];
+  gint width, height, views, c;
+  gint best_fps_n = 0, best_fps_d = 1;
+  gdouble best_fps = 0.0;
+  GstRelDispOutput output;
+  GstStructure *s;
+
+  get_input_sizes (self, widths, heights);
+  width = widths[0] > 0 ? widths[0] : widths[1];
+  height = heights[0] > 0 ? heights[0] : heights[1];
+
+  GST_OBJECT_LOCK (self);
+  output = self->settings.output;
+  for (c = 0; c < 2; c++) {
+    GstVideoInfo *info = &self->pads[c]->info;
+    gdouble fps = 0.0;
+
+    if (!info->finfo || GST_VIDEO_INFO_FPS_D (info) == 0)
+      continue;
+    gst_util_fraction_to_double (GST_VIDEO_INFO_FPS_N (info),
+        GST_VIDEO_INFO_FPS_D (info), &fps);
+    if (fps > best_fps) {
+      best_fps = fps;
+      best_fps_n = GST_VIDEO_INFO_FPS_N (info);
+      best_fps_d = GST_VIDEO_INFO_FPS_D (info);
+    }
+  }
+  GST_OBJECT_UNLOCK (self);
+
+  if (best_fps_n <= 0) {
+    best_fps_n = 25;
+    best_fps_d = 1;
+  }
+  views = (output == GST_RELDISP_OUTPUT_SIDE_BY_SIDE ||
+      output == GST_RELDISP_OUTPUT_MOTION) ? 2 : 1;
+
+  caps = gst_caps_make_writable (caps);
+  s = gst_caps_get_structure (caps, 0);
+  if (width > 0 && height > 0) {
+    gst_structure_fixate_field_nearest_int (s, "width", width * views);
+    gst_structure_fixate_field_nearest_int (s, "height", height);
+  }
+  gst_structure_fixate_field_nearest_fraction (s, "framerate", best_fps_n,
+      best_fps_d);
+  if (gst_structure_has_field (s, "pixel-aspect-ratio"))
+    gst_structure_fixate_field_nearest_fraction (s, "pixel-aspect-ratio", 1, 1);
+  return gst_caps_fixate (caps);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Reading luma and describing frames for the core                          */
+
+static gboolean
+ensure_scratch (guint8 ** data, gsize * size, gsize needed)
+{
+  if (*size >= needed)
+    return TRUE;
+  g_free (*data);
+  *data = g_try_malloc (needed);
+  *size = *data ? needed : 0;
+  return *data != NULL;
+}
+
+/* The luma plane of a mapped input frame: in place where the format has a
+ * Y plane, otherwise extracted into scratch.  Returns FALSE when out of
+ * memory. */
+static gboolean
+luma_of_frame (GstRelDispState * state, gint camera, GstVideoFrame * frame,
+    ReldispPlane * plane)
+{
+  const GstVideoFormatInfo *finfo = frame->info.finfo;
+  gint width = GST_VIDEO_FRAME_WIDTH (frame);
+  gint height = GST_VIDEO_FRAME_HEIGHT (frame);
+  gint pstride = GST_VIDEO_FRAME_COMP_PSTRIDE (frame, 0);
+  gint x, y;
+  guint8 *dst;
+
+  plane->width = width;
+  plane->height = height;
+
+  if (!GST_VIDEO_FORMAT_INFO_IS_RGB (finfo) && pstride == 1) {
+    plane->data = GST_VIDEO_FRAME_COMP_DATA (frame, 0);
+    plane->stride = GST_VIDEO_FRAME_COMP_STRIDE (frame, 0);
+    return TRUE;
+  }
+
+  if (!ensure_scratch (&state->luma[camera], &state->luma_size[camera],
+          (gsize) width * height))
+    return FALSE;
+  dst = state->luma[camera];
+
+  if (!GST_VIDEO_FORMAT_INFO_IS_RGB (finfo)) {
+    /* Packed YUV (YUY2, UYVY): every pstride-th byte is Y. */
+    const guint8 *src = GST_VIDEO_FRAME_COMP_DATA (frame, 0);
+    gint stride = GST_VIDEO_FRAME_COMP_STRIDE (frame, 0);
+
+    for (y = 0; y < height; y++) {
+      const guint8 *s = src + (gsize) y * stride;
+      guint8 *d = dst + (gsize) y * width;
+
+      for (x = 0; x < width; x++)
+        d[x] = s[x * pstride];
+    }
+  } else {
+    const guint8 *r = GST_VIDEO_FRAME_COMP_DATA (frame, GST_VIDEO_COMP_R);
+    const guint8 *g = GST_VIDEO_FRAME_COMP_DATA (frame, GST_VIDEO_COMP_G);
+    const guint8 *b = GST_VIDEO_FRAME_COMP_DATA (frame, GST_VIDEO_COMP_B);
+    gint stride = GST_VIDEO_FRAME_COMP_STRIDE (frame, 0);
+
+    /* BT.601 luma weights in 8-bit fixed point. */
+    for (y = 0; y < height; y++) {
+      gsize row = (gsize) y * stride;
+      guint8 *d = dst + (gsize) y * width;
+
+      for (x = 0; x < width; x++) {
+        gsize i = row + (gsize) x * pstride;
+
+        d[x] = (77 * r[i] + 150 * g[i] + 29 * b[i] + 128) >> 8;
+      }
+    }
+  }
+  plane->data = dst;
+  plane->stride = width;
+  return TRUE;
+}
+
+static ReldispChannel
+channel_of_component (const GstVideoFormatInfo * finfo, gint comp)
+{
+  if (GST_VIDEO_FORMAT_INFO_IS_RGB (finfo)) {
+    static const ReldispChannel rgb[] = { RELDISP_CHANNEL_R, RELDISP_CHANNEL_G,
+      RELDISP_CHANNEL_B, RELDISP_CHANNEL_A
+    };
+    return rgb[comp];
+  } else {
+    static const ReldispChannel yuv[] = { RELDISP_CHANNEL_Y, RELDISP_CHANNEL_U,
+      RELDISP_CHANNEL_V, RELDISP_CHANNEL_A
+    };
+    return yuv[comp];
+  }
+}
+
+/* Describes a mapped output frame plane by plane for the canvas. */
+static void
+canvas_of_frame (GstVideoFrame * frame, ReldispCanvas * canvas)
+{
+  const GstVideoFormatInfo *finfo = frame->info.finfo;
+  guint comp, p;
+
+  memset (canvas, 0, sizeof (*canvas));
+  canvas->width = GST_VIDEO_FRAME_WIDTH (frame);
+  canvas->height = GST_VIDEO_FRAME_HEIGHT (frame);
+  canvas->n_planes = GST_VIDEO_FRAME_N_PLANES (frame);
+  for (p = 0; p < (guint) canvas->n_planes; p++) {
+    canvas->planes[p].data = GST_VIDEO_FRAME_PLANE_DATA (frame, p);
+    canvas->planes[p].stride = GST_VIDEO_FRAME_PLANE_STRIDE (frame, p);
+  }
+  for (comp = 0; comp < GST_VIDEO_FORMAT_INFO_N_COMPONENTS (finfo); comp++) {
+    ReldispCanvasPlane *plane =
+        &canvas->planes[GST_VIDEO_FORMAT_INFO_PLANE (finfo, comp)];
+    gint offset = GST_VIDEO_FORMAT_INFO_POFFSET (finfo, comp);
+
+    plane->sample_size = GST_VIDEO_FORMAT_INFO_PSTRIDE (finfo, comp);
+    plane->shift_x = GST_VIDEO_FORMAT_INFO_W_SUB (finfo, comp);
+    plane->shift_y = GST_VIDEO_FORMAT_INFO_H_SUB (finfo, comp);
+    if (offset >= 0 && offset < 4)
+      plane->channels[offset] = channel_of_component (finfo, comp);
+  }
+}
+
+/* Copies a view (a frame in the output format, the size of one camera) into
+ * the output frame at column x_offset. */
+static void
+copy_view (GstVideoFrame * out, GstVideoFrame * view, gint x_offset)
+{
+  const GstVideoFormatInfo *finfo = out->info.finfo;
+  guint p, comp;
+
+  for (p = 0; p < GST_VIDEO_FRAME_N_PLANES (out); p++) {
+    gint first = -1;
+    gint pstride, rows, row_bytes, dst_x, out_row_bytes, y;
+    const guint8 *src;
+    guint8 *dst;
+    gint src_stride, dst_stride;
+
+    for (comp = 0; comp < GST_VIDEO_FORMAT_INFO_N_COMPONENTS (finfo); comp++) {
+      if (GST_VIDEO_FORMAT_INFO_PLANE (finfo, comp) == p) {
+        first = comp;
+        break;
+      }
+    }
+    if (first < 0)
+      continue;
+    pstride = GST_VIDEO_FORMAT_INFO_PSTRIDE (finfo, first);
+    rows = MIN (GST_VIDEO_FRAME_COMP_HEIGHT (view, first),
+        GST_VIDEO_FRAME_COMP_HEIGHT (out, first));
+    row_bytes = GST_VIDEO_FRAME_COMP_WIDTH (view, first) * pstride;
+    dst_x = GST_VIDEO_SUB_SCALE (GST_VIDEO_FORMAT_INFO_W_SUB (finfo, first),
+        x_offset) * pstride;
+    out_row_bytes = GST_VIDEO_FRAME_COMP_WIDTH (out, first) * pstride;
+    row_bytes = MIN (row_bytes, out_row_bytes - dst_x);
+    if (row_bytes <= 0)
+      continue;
+
+    src = GST_VIDEO_FRAME_PLANE_DATA (view, p);
+    dst = GST_VIDEO_FRAME_PLANE_DATA (out, p);
+    src_stride = GST_VIDEO_FRAME_PLANE_STRIDE (view, p);
+    dst_stride = GST_VIDEO_FRAME_PLANE_STRIDE (out, p);
+    for (y = 0; y < rows; y++)
+      memcpy (dst + (gsize) y * dst_stride + dst_x,
+          src + (gsize) y * src_stride, row_bytes);
+  }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Results: messages, metas, annotation                                     */
+
+static void
+set_box (GstStructure * s, const gchar * field, const ReldispCameraMotion * m)
+{
+  GValue array = G_VALUE_INIT;
+  GValue v = G_VALUE_INIT;
+  const gdouble box[4] = { m->x0, m->y0, m->x1, m->y1 };
+  gint i;
+
+  gst_value_array_init (&array, 4);
+  g_value_init (&v, G_TYPE_DOUBLE);
+  for (i = 0; i < 4; i++) {
+    g_value_set_double (&v, box[i]);
+    gst_value_array_append_value (&array, &v);
+  }
+  gst_structure_take_value (s, field, &array);
+  g_value_unset (&v);
+}
+
+typedef struct
+{
+  GstClockTime timestamp;
+  GstClockTime stream_time;
+  GstClockTime running_time;
+  GstClockTime duration;
+} FrameTimes;
+
+/* The structure shared by the element message and the custom meta. */
+static GstStructure *
+structure_of_result (const ReldispResult * result, const FrameTimes * times,
+    gboolean has_distance)
+{
+  const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
+  const ReldispCameraMotion *left = &result->cameras[RELDISP_CAMERA_LEFT];
+  const ReldispCameraMotion *right = &result->cameras[RELDISP_CAMERA_RIGHT];
+  gboolean valid = o && o->valid;
+  gdouble relative = INFINITY, distance = INFINITY;
+  GstStructure *s;
+
+  if (o) {
+    relative = o->relative_distance;
+    distance = o->distance;
+  }
+
+  s = gst_structure_new ("reldisp",
+      "timestamp", G_TYPE_UINT64, times->timestamp,
+      "stream-time", G_TYPE_UINT64, times->stream_time,
+      "running-time", G_TYPE_UINT64, times->running_time,
+      "duration", G_TYPE_UINT64, times->duration,
+      "valid", G_TYPE_BOOLEAN, valid,
+      "disparity", G_TYPE_DOUBLE, valid ? o->disparity : 0.0,
+      "leftmost-valid", G_TYPE_BOOLEAN, o && o->leftmost_valid,
+      "rightmost-valid", G_TYPE_BOOLEAN, o && o->rightmost_valid,
+      "leftmost-disparity", G_TYPE_DOUBLE, o ? o->leftmost_disparity : 0.0,
+      "rightmost-disparity", G_TYPE_DOUBLE, o ? o->rightmost_disparity : 0.0,
+      "relative-distance", G_TYPE_DOUBLE, valid ? relative : INFINITY,
+      "vertical-offset", G_TYPE_DOUBLE, o ? o->vertical_offset : 0.0,
+      "left-motion", G_TYPE_BOOLEAN, left->motion != 0,
+      "right-motion", G_TYPE_BOOLEAN, right->motion != 0,
+      "state", G_TYPE_STRING, reldisp_frame_state_to_string (result->state),
+      NULL);
+  if (has_distance)
+    gst_structure_set (s, "distance", G_TYPE_DOUBLE,
+        valid ? distance : INFINITY, NULL);
+  if (left->motion)
+    set_box (s, "left-box", left);
+  if (right->motion)
+    set_box (s, "right-box", right);
+  return s;
+}
+
+static void
+accumulate_summary (GstRelDispSummary * sum, const ReldispResult * result,
+    const FrameTimes * times)
+{
+  const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
+  gint c;
+
+  if (sum->frames == 0) {
+    sum->first_pts = times->timestamp;
+    sum->first_running_time = times->running_time;
+  }
+  sum->frames++;
+  if (GST_CLOCK_TIME_IS_VALID (times->timestamp))
+    sum->end_pts = times->timestamp +
+        (GST_CLOCK_TIME_IS_VALID (times->duration) ? times->duration : 0);
+  sum->width = result->width;
+  for (c = 0; c < 2; c++) {
+    const ReldispCameraMotion *m = &result->cameras[c];
+
+    if (m->motion) {
+      sum->have_box[c] = TRUE;
+      sum->box[c][0] = m->x0;
+      sum->box[c][1] = m->y0;
+      sum->box[c][2] = m->x1;
+      sum->box[c][3] = m->y1;
+    }
+  }
+  if (!o)
+    return;
+  if (o->valid) {
+    sum->valid_frames++;
+    sum->disparity_sum += o->disparity;
+    sum->offset_count++;
+    sum->offset_sum += o->vertical_offset;
+  }
+  if (o->leftmost_valid) {
+    sum->leftmost_count++;
+    sum->leftmost_sum += o->leftmost_disparity;
+  }
+  if (o->rightmost_valid) {
+    sum->rightmost_count++;
+    sum->rightmost_sum += o->rightmost_disparity;
+  }
+}
+
+static GstStructure *
+structure_of_summary (const GstRelDispSummary * sum,
+    const ReldispParams * params, GstClockTime stream_time)
+{
+  gboolean valid = sum->valid_frames > 0;
+  gdouble disparity = valid ? sum->disparity_sum / sum->valid_frames : 0.0;
+  gdouble relative = INFINITY, distance = INFINITY;
+  gboolean has_distance;
+  GstClockTime duration = GST_CLOCK_TIME_NONE;
+  GstStructure *s;
+  gint c;
+
+  has_distance = reldisp_distance_from_disparity (params, sum->width,
+      disparity, &relative, &distance);
+  if (GST_CLOCK_TIME_IS_VALID (sum->first_pts) &&
+      GST_CLOCK_TIME_IS_VALID (sum->end_pts))
+    duration = sum->end_pts - sum->first_pts;
+
+  s = gst_structure_new ("reldisp",
+      "timestamp", G_TYPE_UINT64, sum->first_pts,
+      "stream-time", G_TYPE_UINT64, stream_time,
+      "running-time", G_TYPE_UINT64, sum->first_running_time,
+      "duration", G_TYPE_UINT64, duration,
+      "valid", G_TYPE_BOOLEAN, valid,
+      "disparity", G_TYPE_DOUBLE, disparity,
+      "leftmost-valid", G_TYPE_BOOLEAN, sum->leftmost_count > 0,
+      "rightmost-valid", G_TYPE_BOOLEAN, sum->rightmost_count > 0,
+      "leftmost-disparity", G_TYPE_DOUBLE, sum->leftmost_count ?
+      sum->leftmost_sum / sum->leftmost_count : 0.0,
+      "rightmost-disparity", G_TYPE_DOUBLE, sum->rightmost_count ?
+      sum->rightmost_sum / sum->rightmost_count : 0.0,
+      "relative-distance", G_TYPE_DOUBLE, valid ? relative : INFINITY,
+      "vertical-offset", G_TYPE_DOUBLE, sum->offset_count ?
+      sum->offset_sum / sum->offset_count : 0.0,
+      "left-motion", G_TYPE_BOOLEAN, sum->have_box[0],
+      "right-motion", G_TYPE_BOOLEAN, sum->have_box[1],
+      "state", G_TYPE_STRING, "summary",
+      "frames", G_TYPE_UINT, sum->frames,
+      "valid-frames", G_TYPE_UINT, sum->valid_frames, NULL);
+  if (has_distance)
+    gst_structure_set (s, "distance", G_TYPE_DOUBLE,
+        valid ? distance : INFINITY, NULL);
+  for (c = 0; c < 2; c++) {
+    if (sum->have_box[c]) {
+      ReldispCameraMotion m = { 0 };
+
+      m.x0 = sum->box[c][0];
+      m.y0 = sum->box[c][1];
+      m.x1 = sum->box[c][2];
+      m.y1 = sum->box[c][3];
+      set_box (s, c == 0 ? "left-box" : "right-box", &m);
+    }
+  }
+  return s;
+}
+
+/* Where each camera's view sits in the output picture; -1 when absent. */
+static void
+view_offsets (GstRelDispOutput output, gint width, gint offsets[2])
+{
+  switch (output) {
+    case GST_RELDISP_OUTPUT_LEFT:
+      offsets[0] = 0;
+      offsets[1] = -1;
+      break;
+    case GST_RELDISP_OUTPUT_RIGHT:
+      offsets[0] = -1;
+      offsets[1] = 0;
+      break;
+    case GST_RELDISP_OUTPUT_SIDE_BY_SIDE:
+    case GST_RELDISP_OUTPUT_MOTION:
+    default:
+      offsets[0] = 0;
+      offsets[1] = width;
+      break;
+  }
+}
+
+static gboolean
+copy_field (GQuark field, const GValue * value, gpointer user_data)
+{
+  gst_structure_id_set_value (user_data, field, value);
+  return TRUE;
+}
+
+static void
+attach_metas (GstBuffer * outbuf, const ReldispResult * result,
+    const gint offsets[2], gboolean has_distance, GstStructure * mirror)
+{
+  GstRelDispMeta *meta = gst_buffer_add_reldisp_meta (outbuf);
+  const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
+  GstCustomMeta *custom;
+  gint c;
+
+  if (meta) {
+    meta->camera_width = result->width;
+    meta->camera_height = result->height;
+    meta->has_distance = has_distance;
+    meta->relative_distance = INFINITY;
+    meta->distance = INFINITY;
+    if (o) {
+      meta->valid = o->valid;
+      meta->disparity = o->valid ? o->disparity : 0.0;
+      meta->leftmost_valid = o->leftmost_valid;
+      meta->rightmost_valid = o->rightmost_valid;
+      meta->leftmost_disparity = o->leftmost_disparity;
+      meta->rightmost_disparity = o->rightmost_disparity;
+      meta->vertical_offset = o->vertical_offset;
+      if (o->valid) {
+        meta->relative_distance = o->relative_distance;
+        meta->distance = o->distance;
+      }
+    }
+    for (c = 0; c < 2; c++) {
+      const ReldispCameraMotion *m = &result->cameras[c];
+      gdouble *box = c == 0 ? meta->left_box : meta->right_box;
+      gdouble *frame_box = c == 0 ? meta->left_frame_box :
+          meta->right_frame_box;
+
+      if (c == 0)
+        meta->left_motion = m->motion;
+      else
+        meta->right_motion = m->motion;
+      if (!m->motion)
+        continue;
+      box[0] = m->x0;
+      box[1] = m->y0;
+      box[2] = m->x1;
+      box[3] = m->y1;
+      if (offsets[c] >= 0) {
+        frame_box[0] = m->x0 + offsets[c];
+        frame_box[1] = m->y0;
+        frame_box[2] = m->x1 + offsets[c];
+        frame_box[3] = m->y1;
+      }
+    }
+  }
+
+  for (c = 0; c < 2; c++) {
+    const ReldispCameraMotion *m = &result->cameras[c];
+    GstVideoRegionOfInterestMeta *roi;
+    guint x, y, w, h;
+
+    if (!m->motion || offsets[c] < 0)
+      continue;
+    x = (guint) floor (m->x0) + offsets[c];
+    y = (guint) floor (m->y0);
+    w = (guint) ceil (m->x1) - (guint) floor (m->x0);
+    h = (guint) ceil (m->y1) - (guint) floor (m->y0);
+    roi = gst_buffer_add_video_region_of_interest_meta (outbuf,
+        c == 0 ? "reldisp-left" : "reldisp-right", x, y, w, h);
+    if (roi && o)
+      gst_video_region_of_interest_meta_add_param (roi,
+          gst_structure_new ("reldisp", "valid", G_TYPE_BOOLEAN, o->valid,
+              "disparity", G_TYPE_DOUBLE, o->disparity, NULL));
+  }
+
+  custom = gst_buffer_add_custom_meta (outbuf, GST_RELDISP_CUSTOM_META_NAME);
+  if (custom) {
+    GstStructure *s = gst_custom_meta_get_structure (custom);
+
+    gst_structure_set_name (s, "reldisp");
+    gst_structure_foreach (mirror, copy_field, s);
+  }
+}
+
+#define COLOUR_VALID 0x30ff30
+#define COLOUR_INVALID 0xff3030
+#define COLOUR_BOX 0xffd000
+#define COLOUR_TEXT 0xffffff
+#define COLOUR_BACKING 0x000000
+
+static void
+annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
+    gint camera, gint x_offset, gboolean has_distance)
+{
+  const ReldispCameraMotion *m = &result->cameras[camera];
+  const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
+  gint height = result->height;
+  gint thickness = MAX (1, height / 240);
+  gdouble scale = MAX (0.35, height / 960.0);
+  const gchar *name = camera == 0 ? "L" : "R";
+  gchar label[128];
+
+  if (m->motion) {
+    gboolean left_ok = o && o->leftmost_valid;
+    gboolean right_ok = o && o->rightmost_valid;
+
+    reldisp_canvas_line (canvas, x_offset + m->x0, 0, x_offset + m->x0,
+        height, left_ok ? COLOUR_VALID : COLOUR_INVALID, thickness);
+    reldisp_canvas_line (canvas, x_offset + m->x1, 0, x_offset + m->x1,
+        height, right_ok ? COLOUR_VALID : COLOUR_INVALID, thickness);
+    reldisp_canvas_rectangle (canvas, x_offset + m->x0, m->y0,
+        x_offset + m->x1, m->y1, COLOUR_BOX, thickness);
+  }
+
+  if (o && o->valid) {
+    if (has_distance && isfinite (o->distance))
+      g_snprintf (label, sizeof (label), "%s d=%.2fpx Z=%.2fm", name,
+          o->disparity, o->distance);
+    else
+      g_snprintf (label, sizeof (label), "%s d=%.2fpx rel=%.2f", name,
+          o->disparity, o->relative_distance);
+  } else if (result->state == RELDISP_FRAME_STALE) {
+    g_snprintf (label, sizeof (label), "%s waiting for both cameras", name);
+  } else if (result->state != RELDISP_FRAME_ANALYSED) {
+    g_snprintf (label, sizeof (label), "%s starting", name);
+  } else if (!m->motion) {
+    g_snprintf (label, sizeof (label), "%s no motion", name);
+  } else {
+    g_snprintf (label, sizeof (label), "%s not valid", name);
+  }
+  reldisp_canvas_label (canvas, x_offset + 4, 4, label, scale, COLOUR_TEXT,
+      COLOUR_BACKING);
+}
+
+static void
+params_of_settings (const GstRelDispSettings * s, ReldispParams * p)
+{
+  reldisp_params_init_defaults (p);
+  p->threshold = s->threshold;
+  p->blur_sigma = s->blur_sigma;
+  p->min_pixels = s->min_pixels;
+  p->border_margin = s->border_margin;
+  p->vertical_tolerance = s->vertical_tolerance;
+  p->noise_factor = s->noise_factor;
+  p->baseline = s->baseline;
+  p->hfov = s->hfov;
+  p->disparity_offset = s->disparity_offset;
+}
+
+static GstFlowReturn
+gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
+{
+  GstRelDisp *self = GST_RELDISP (vagg);
+  GstAggregator *agg = GST_AGGREGATOR (vagg);
+  GstRelDispState *state = &self->state;
+  GstRelDispSettings settings;
+  ReldispParams params;
+  GstVideoFrame inputs[2], out_frame;
+  gboolean mapped[2] = { FALSE, FALSE };
+  ReldispPlane planes[2];
+  const ReldispPlane *fresh[2] = { NULL, NULL };
+  GstVideoFrame *views[2] = { NULL, NULL };
+  GstBuffer *buffers[2];
+  ReldispResult result;
+  ReldispStatus status;
+  ReldispCanvas canvas;
+  FrameTimes times;
+  GstSegment *segment;
+  GstStructure *structure = NULL;
+  GstStructure *message = NULL;
+  gint offsets[2];
+  gint widths[2], heights[2];
+  gint width = 0, height = 0, c;
+  gboolean has_distance;
+  GstFlowReturn ret = GST_FLOW_OK;
+
+  if (!state->analyzer)
+    return GST_FLOW_NOT_NEGOTIATED;
+
+  GST_OBJECT_LOCK (self);
+  settings = self->settings;
+  GST_OBJECT_UNLOCK (self);
+  params_of_settings (&settings, &params);
+  has_distance = params.baseline > 0.0 && params.hfov > 0.0;
+
+  status = reldisp_analyzer_set_params (state->analyzer, &params);
+  if (status != RELDISP_OK) {
+    /* The property ranges keep this from happening; say so if it does. */
+    GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
+        ("Invalid reldisp settings: %s",
+            reldisp_analyzer_last_error (state->analyzer)),
+        ("reldisp_analyzer_set_params() returned %s",
+            reldisp_status_to_string (status)));
+    return GST_FLOW_ERROR;
+  }
+
+  if (get_input_sizes (self, widths, heights) &&
+      (widths[0] != widths[1] || heights[0] != heights[1])) {
+    post_size_mismatch (self, "aggregate_frames", widths, heights);
+    return GST_FLOW_NOT_NEGOTIATED;
+  }
+
+  segment = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
+  times.timestamp = GST_BUFFER_PTS (outbuf);
+  times.duration = GST_BUFFER_DURATION (outbuf);
+  times.running_time = gst_segment_to_running_time (segment, GST_FORMAT_TIME,
+      times.timestamp);
+  times.stream_time = gst_segment_to_stream_time (segment, GST_FORMAT_TIME,
+      times.timestamp);
+
+  for (c = 0; c < 2; c++) {
+    GstVideoAggregatorPad *pad = self->pads[c];
+    GstBuffer *buffer = gst_video_aggregator_pad_get_current_buffer (pad);
+    GstVideoFrame *prepared = gst_video_aggregator_pad_get_prepared_frame (pad);
+
+    buffers[c] = buffer;
+    if (prepared && prepared->buffer)
+      views[c] = prepared;
+    if (!buffer || gst_buffer_get_size (buffer) == 0)
+      continue;
+    /* A repeat of the buffer analysed last time is not new. */
+    if (buffer == state->last_buffer[c] &&
+        GST_BUFFER_PTS (buffer) == state->last_pts[c])
+      continue;
+    if (!gst_video_frame_map (&inputs[c], &pad->info, buffer, GST_MAP_READ)) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED,
+          ("Could not read the %s camera's frame",
+              c == 0 ? "left" : "right"),
+          ("gst_video_frame_map() failed on %s for the buffer at %"
+              GST_TIME_FORMAT, GST_PAD_NAME (pad),
+              GST_TIME_ARGS (GST_BUFFER_PTS (buffer))));
+      ret = GST_FLOW_ERROR;
+      goto done;
+    }
+    mapped[c] = TRUE;
+    if (!luma_of_frame (state, c, &inputs[c], &planes[c])) {
+      GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT,
+          ("Out of memory reading the %s camera's frame",
+              c == 0 ? "left" : "right"),
+          ("g_try_malloc() of %dx%d bytes failed",
+              GST_VIDEO_FRAME_WIDTH (&inputs[c]),
+              GST_VIDEO_FRAME_HEIGHT (&inputs[c])));
+      ret = GST_FLOW_ERROR;
+      goto done;
+    }
+    fresh[c] = &planes[c];
+    width = planes[c].width;
+    height = planes[c].height;
+  }
+  if (width == 0) {
+    width = widths[0] > 0 ? widths[0] : widths[1];
+    height = heights[0] > 0 ? heights[0] : heights[1];
+  }
+
+  if (settings.output == GST_RELDISP_OUTPUT_MOTION && width > 0) {
+    for (c = 0; c < 2; c++) {
+      if (!ensure_scratch (&state->mask[c], &state->mask_size[c],
+              (gsize) width * height)) {
+        GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT,
+            ("Out of memory for the motion masks"),
+            ("g_try_malloc() of %dx%d bytes failed", width, height));
+        ret = GST_FLOW_ERROR;
+        goto done;
+      }
+    }
+  }
+
+  status = reldisp_analyzer_process_with_masks (state->analyzer, fresh[0],
+      fresh[1], GST_CLOCK_TIME_IS_VALID (times.running_time) ?
+      (gint64) times.running_time : -1,
+      settings.output == GST_RELDISP_OUTPUT_MOTION ? state->mask[0] : NULL,
+      width, settings.output == GST_RELDISP_OUTPUT_MOTION ?
+      state->mask[1] : NULL, width, &result);
+  if (status != RELDISP_OK) {
+    GST_ELEMENT_ERROR (self, STREAM, FAILED,
+        ("Could not analyse the stereo frame: %s",
+            reldisp_analyzer_last_error (state->analyzer)),
+        ("reldisp_analyzer_process_with_masks() returned %s",
+            reldisp_status_to_string (status)));
+    ret = GST_FLOW_ERROR;
+    goto done;
+  }
+  /* Frames the core took are the reference now; a stale stereo frame takes
+   * neither. */
+  if (result.state != RELDISP_FRAME_STALE) {
+    for (c = 0; c < 2; c++) {
+      state->last_buffer[c] = buffers[c];
+      state->last_pts[c] = buffers[c] ? GST_BUFFER_PTS (buffers[c]) :
+          GST_CLOCK_TIME_NONE;
+    }
+  }
+  if (result.width == 0) {
+    result.width = width;
+    result.height = height;
+  }
+
+  /* Compose the picture. */
+  if (!gst_video_frame_map (&out_frame, &vagg->info, outbuf, GST_MAP_WRITE)) {
+    GST_ELEMENT_ERROR (self, STREAM, FAILED,
+        ("Could not write the output frame"),
+        ("gst_video_frame_map() failed on the output buffer at %"
+            GST_TIME_FORMAT, GST_TIME_ARGS (GST_BUFFER_PTS (outbuf))));
+    ret = GST_FLOW_ERROR;
+    goto done;
+  }
+  canvas_of_frame (&out_frame, &canvas);
+  view_offsets (settings.output, width, offsets);
+  for (c = 0; c < 2; c++) {
+    if (offsets[c] < 0)
+      continue;
+    if (settings.output == GST_RELDISP_OUTPUT_MOTION) {
+      if (state->mask[c] && width > 0)
+        reldisp_canvas_put_grey (&canvas, offsets[c], 0, state->mask[c],
+            width, width, height);
+    } else if (views[c]) {
+      copy_view (&out_frame, views[c], offsets[c]);
+    } else {
+      /* No frame from this camera (not started, or at EOS): black. */
+      reldisp_canvas_fill (&canvas, offsets[c], 0, width, height, 0x000000);
+    }
+  }
+  if (settings.annotate) {
+    for (c = 0; c < 2; c++) {
+      if (offsets[c] >= 0)
+        annotate_view (&canvas, &result, c, offsets[c], has_distance);
+    }
+  }
+  gst_video_frame_unmap (&out_frame);
+
+  structure = structure_of_result (&result, &times, has_distance);
+  attach_metas (outbuf, &result, offsets, has_distance, structure);
+
+  if (settings.message_interval == 0) {
+    if (settings.post_messages)
+      message = gst_structure_copy (structure);
+  } else {
+    GstRelDispSummary *sum = &state->summary;
+
+    accumulate_summary (sum, &result, &times);
+    if (GST_CLOCK_TIME_IS_VALID (times.running_time) &&
+        GST_CLOCK_TIME_IS_VALID (sum->first_running_time) &&
+        times.running_time + (GST_CLOCK_TIME_IS_VALID (times.duration) ?
+            times.duration : 0) - sum->first_running_time >=
+        settings.message_interval) {
+      if (settings.post_messages)
+        message = structure_of_summary (sum, &params,
+            gst_segment_to_stream_time (segment, GST_FORMAT_TIME,
+                sum->first_pts));
+      reset_summary (sum);
+    }
+  }
+
+done:
+  for (c = 0; c < 2; c++) {
+    if (mapped[c])
+      gst_video_frame_unmap (&inputs[c]);
+  }
+  if (structure)
+    gst_structure_free (structure);
+  /* Posted with no lock held. */
+  if (message)
+    gst_element_post_message (GST_ELEMENT (self),
+        gst_message_new_element (GST_OBJECT (self), message));
+  return ret;
+}

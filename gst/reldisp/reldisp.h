@@ -1,0 +1,119 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ *
+ * GstRelDispMeta: the relative disparity measured by the reldisp element,
+ * attached to every buffer it outputs.
+ */
+
+#ifndef __GST_RELDISP_H__
+#define __GST_RELDISP_H__
+
+#include <gst/gst.h>
+
+G_BEGIN_DECLS
+
+#ifndef GST_RELDISP_API
+# if defined(BUILDING_GST_RELDISP) && defined(__GNUC__)
+#  define GST_RELDISP_API __attribute__ ((visibility ("default"))) extern
+# else
+#  define GST_RELDISP_API extern
+# endif
+#endif
+
+#define GST_RELDISP_META_API_TYPE (gst_reldisp_meta_api_get_type ())
+#define GST_RELDISP_META_INFO (gst_reldisp_meta_get_info ())
+
+/**
+ * GST_RELDISP_CUSTOM_META_NAME:
+ *
+ * The name of the #GstCustomMeta that mirrors #GstRelDispMeta as a
+ * #GstStructure (named "reldisp", with the fields of the element message),
+ * for bindings without introspection data:
+ * `buffer.get_custom_meta ("GstRelDispCustomMeta").get_structure ()` in
+ * Python.
+ */
+#define GST_RELDISP_CUSTOM_META_NAME "GstRelDispCustomMeta"
+
+typedef struct _GstRelDispMeta GstRelDispMeta;
+
+/**
+ * GstRelDispMeta:
+ * @meta: parent #GstMeta
+ * @valid: at least one conjugate pair was measured on this frame
+ * @disparity: mean of the valid pairs' disparities, in camera pixels
+ * @leftmost_valid: the left-most pair was measured
+ * @rightmost_valid: the right-most pair was measured
+ * @leftmost_disparity: left camera's left-most x minus the right camera's
+ * @rightmost_disparity: the same for the right-most points
+ * @relative_distance: (W/2) / (disparity + disparity-offset): proportional to
+ *   the distance, +inf when the corrected disparity is not positive
+ * @has_distance: @distance is known (baseline and hfov were set)
+ * @distance: metres, when @has_distance
+ * @vertical_offset: left minus right top/bottom extremities, camera pixels
+ * @left_motion: the left camera saw motion; @left_box is set
+ * @right_motion: the right camera saw motion; @right_box is set
+ * @left_box: x0, y0, x1, y1 of the left camera's motion, camera pixels
+ * @right_box: the same for the right camera
+ * @camera_width: width of the cameras' frames the pixel values refer to
+ * @camera_height: height of the cameras' frames
+ * @left_frame_box: @left_box in this buffer's own frame coordinates (where
+ *   the view is in the output picture); rescaled when the buffer is scaled.
+ *   All -1 when the left view is not in the picture.
+ * @right_frame_box: the same for the right camera
+ *
+ * Values are those of the reldisp element message for the same frame.
+ */
+struct _GstRelDispMeta
+{
+  GstMeta meta;
+
+  gboolean valid;
+  gdouble disparity;
+  gboolean leftmost_valid;
+  gboolean rightmost_valid;
+  gdouble leftmost_disparity;
+  gdouble rightmost_disparity;
+  gdouble relative_distance;
+  gboolean has_distance;
+  gdouble distance;
+  gdouble vertical_offset;
+
+  gboolean left_motion;
+  gboolean right_motion;
+  gdouble left_box[4];
+  gdouble right_box[4];
+  gint camera_width;
+  gint camera_height;
+
+  gdouble left_frame_box[4];
+  gdouble right_frame_box[4];
+
+  /*< private >*/
+  gpointer _gst_reserved[GST_PADDING_LARGE];
+};
+
+GST_RELDISP_API
+GType gst_reldisp_meta_api_get_type (void);
+
+GST_RELDISP_API
+const GstMetaInfo *gst_reldisp_meta_get_info (void);
+
+/* Registers the GstCustomMeta mirror; safe to call more than once. */
+GST_RELDISP_API
+const GstMetaInfo *gst_reldisp_custom_meta_get_info (void);
+
+/**
+ * gst_buffer_get_reldisp_meta:
+ * @buffer: a #GstBuffer
+ *
+ * Returns: (transfer none) (nullable): the #GstRelDispMeta on @buffer
+ */
+GST_RELDISP_API
+GstRelDispMeta *gst_buffer_get_reldisp_meta (GstBuffer * buffer);
+
+/* Adds a meta with every value cleared (valid = FALSE, boxes -1). */
+GST_RELDISP_API
+GstRelDispMeta *gst_buffer_add_reldisp_meta (GstBuffer * buffer);
+
+G_END_DECLS
+
+#endif /* __GST_RELDISP_H__ */
