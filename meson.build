@@ -33,6 +33,7 @@ if not opencv_dep.found()
 endif
 
 glib_dep = dependency('glib-2.0', version : '>= 2.74')
+libm_dep = cc.find_library('m', required : false)
 
 gst_req = '>= 1.22.0'
 api_version = '1.0'

@@ -48,7 +48,7 @@ reldisp_plugin = shared_module('gstreldisp',
   include_directories : plugin_incdirs,
   gnu_symbol_visibility : 'hidden',
   dependencies : [gst_dep, gst_base_dep, gst_video_dep, reldisp_meta_dep,
-    reldisp_core_dep],
+    reldisp_core_dep, libm_dep],
   install : true,
   install_dir : plugins_install_dir,
 )

@@ -3,3 +3,4 @@ test_env.set('G_DEBUG', 'gc-friendly')
 test_env.set('MALLOC_CHECK_', '2')
 
 subdir('core')
+subdir('check')
