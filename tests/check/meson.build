@@ -1,9 +1,5 @@
 gst_check_dep = dependency('gstreamer-check-1.0', version : gst_req)
 
-# Isolated: no system registry, a registry file per test, only this build's
-# plugin and GStreamer's own plugin folder (for videotestsrc, videoconvert).
-gst_system_plugins = gst_dep.get_variable(pkgconfig : 'pluginsdir')
-
 reldisp_check = executable('reldisp-check',
   files('elements/reldisp.c'),
   # GST_END_TEST; is gst-check's convention, an extra ';' to -Wpedantic.
@@ -19,14 +15,11 @@ foreach case : [
     'test_property_changes_while_playing', 'test_message_interval',
     'test_live_with_test_clock', 'test_meta_survives_transforms',
     'test_size_mismatch_is_an_error', 'test_pipeline_from_the_docs',
+    'test_live_source_and_jpegenc',
   ]
-  env = environment()
+  env = environment(gst_test_env_vars)
   env.set('GST_CHECKS', case)
-  env.set('GST_PLUGIN_SYSTEM_PATH_1_0', '')
-  env.set('GST_PLUGIN_PATH_1_0', plugin_build_dir + ':' + gst_system_plugins)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'reldisp-' + case + '.registry')
-  env.set('CK_DEFAULT_TIMEOUT', '60')
-  env.set('GST_DEBUG', '*:1')
   test('elements/reldisp/' + case, reldisp_check,
     env : env,
     timeout : 120,

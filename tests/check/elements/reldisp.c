@@ -1057,44 +1057,76 @@ GST_START_TEST (test_size_mismatch_is_an_error)
 
 GST_END_TEST;
 
-GST_START_TEST (test_pipeline_from_the_docs)
+/* Runs a pipeline to EOS, counting the valid "reldisp" messages and those
+ * whose disparity is within 0.25 px of the expected one. */
+static void
+count_valid_messages (const gchar * description, gdouble expected,
+    gint * valid, gint * close_to_expected)
 {
   GError *error = NULL;
-  GstElement *pipeline = gst_parse_launch ("videotestsrc pattern=ball "
-      "num-buffers=40 ! video/x-raw,width=328,height=240 ! tee name=t "
-      "t. ! queue ! videocrop right=8 ! r.sink_left "
-      "t. ! queue ! videocrop left=8 ! r.sink_right "
-      "reldisp name=r ! videoconvert ! fakesink", &error);
+  GstElement *pipeline = gst_parse_launch (description, &error);
   GstBus *bus;
   GstMessage *msg;
-  gint valid = 0, near_eight = 0;
   gboolean done = FALSE;
 
-  fail_unless (pipeline != NULL);
+  fail_unless (pipeline != NULL, "%s", error ? error->message : "?");
+  *valid = *close_to_expected = 0;
   bus = gst_element_get_bus (pipeline);
   gst_element_set_state (pipeline, GST_STATE_PLAYING);
   while (!done && (msg = gst_bus_timed_pop_filtered (bus, 20 * GST_SECOND,
               GST_MESSAGE_EOS | GST_MESSAGE_ERROR | GST_MESSAGE_ELEMENT))) {
     const GstStructure *s = gst_message_get_structure (msg);
 
-    fail_if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_ERROR);
+    if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_ERROR) {
+      GError *err = NULL;
+
+      gst_message_parse_error (msg, &err, NULL);
+      fail ("error from %s: %s", description, err->message);
+    }
     if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_EOS)
       done = TRUE;
     else if (s && gst_structure_has_name (s, "reldisp") &&
         get_boolean (s, "valid")) {
-      valid++;
-      if (fabs (get_double (s, "disparity") - 8.0) <= 0.25)
-        near_eight++;
+      (*valid)++;
+      if (fabs (get_double (s, "disparity") - expected) <= 0.25)
+        (*close_to_expected)++;
     }
     gst_message_unref (msg);
   }
-  fail_unless (done, "no EOS");
-  /* The ball moves in every frame but the first. */
-  fail_unless (valid >= 35, "%d valid", valid);
-  fail_unless_equals_int (near_eight, valid);
+  fail_unless (done, "no EOS from %s", description);
   gst_element_set_state (pipeline, GST_STATE_NULL);
   gst_object_unref (bus);
   gst_object_unref (pipeline);
+}
+
+#define TWO_VIEWS_OF_A_BALL(live) "videotestsrc pattern=ball num-buffers=40 " \
+  "is-live=" live " ! video/x-raw,width=328,height=240 ! tee name=t " \
+  "t. ! queue ! videocrop right=8 ! r.sink_left " \
+  "t. ! queue ! videocrop left=8 ! r.sink_right "
+
+GST_START_TEST (test_pipeline_from_the_docs)
+{
+  gint valid, close;
+
+  count_valid_messages (TWO_VIEWS_OF_A_BALL ("false")
+      "reldisp name=r ! videoconvert ! fakesink", 8.0, &valid, &close);
+  /* The ball moves in every frame but the first. */
+  fail_unless (valid >= 35, "%d valid", valid);
+  fail_unless_equals_int (close, valid);
+}
+
+GST_END_TEST;
+
+/* A live source (as v4l2src is), and an encoder downstream that picks the
+ * output format. */
+GST_START_TEST (test_live_source_and_jpegenc)
+{
+  gint valid, close;
+
+  count_valid_messages (TWO_VIEWS_OF_A_BALL ("true")
+      "reldisp name=r ! jpegenc ! fakesink sync=true", 8.0, &valid, &close);
+  fail_unless (valid >= 30, "%d valid", valid);
+  fail_unless_equals_int (close, valid);
 }
 
 GST_END_TEST;
@@ -1121,6 +1153,7 @@ reldisp_suite (void)
   tcase_add_test (tc, test_meta_survives_transforms);
   tcase_add_test (tc, test_size_mismatch_is_an_error);
   tcase_add_test (tc, test_pipeline_from_the_docs);
+  tcase_add_test (tc, test_live_source_and_jpegenc);
   return s;
 }
 
