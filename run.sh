@@ -2,6 +2,7 @@
 # gst-reldisp: set up, build, and run the demo or the tests.
 #
 #   ./run.sh demo   the main job on its embedded synthetic footage
+#                   (LEFT=/dev/video0 RIGHT=/dev/video2 ./run.sh demo: live)
 #   ./run.sh test   build and run the test suite
 #
 # On Debian bookworm as root it installs what is missing with apt-get;
@@ -11,6 +12,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 cd "$here"
 build=${BUILD_DIR:-build}
+case "$build" in /*) ;; *) build="$here/$build" ;; esac
 out=${OUT_DIR:-out}
 
 packages=(
@@ -22,7 +24,7 @@ packages=(
 )
 
 usage() {
-  sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 }
 
@@ -82,9 +84,9 @@ case "$cmd" in
   demo)
     ensure_packages
     configure_and_build
-    mkdir -p "$out"
-    "$build/examples/reldisp-core-demo" --csv "$out/core-demo.csv"
-    echo "per-frame measurements: $out/core-demo.csv"
+    # The plugin from this build, and Debian's Python (it has the GI modules).
+    GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}" \
+      /usr/bin/python3 examples/demo/reldisp_demo.py --out "$out"
     ;;
   test)
     ensure_packages

@@ -43,6 +43,7 @@ reldisp_plugin = shared_module('gstreldisp',
   files(
     'plugin.c',
     'reldisp/gstreldisp.c',
+    'reldisptestsrc/gstreldisptestsrc.c',
   ),
   c_args : plugin_c_args,
   include_directories : plugin_incdirs,

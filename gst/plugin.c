@@ -7,6 +7,7 @@
 #include <gst/gst.h>
 
 #include "reldisp/gstreldisp.h"
+#include "reldisptestsrc/gstreldisptestsrc.h"
 
 static gboolean
 plugin_init (GstPlugin * plugin)
@@ -14,6 +15,7 @@ plugin_init (GstPlugin * plugin)
   gboolean ret = FALSE;
 
   ret |= GST_ELEMENT_REGISTER (reldisp, plugin);
+  ret |= GST_ELEMENT_REGISTER (reldisptestsrc, plugin);
 
   return ret;
 }

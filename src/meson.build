@@ -1,6 +1,7 @@
 reldisp_core_sources = files(
   'analyzer.cpp',
   'canvas.cpp',
+  'scene.cpp',
   'camera-motion.cpp',
 )
 

@@ -30,3 +30,15 @@ if true
     depends : [reldisp_plugin],
   )
 endif
+
+foreach scenario : ['stand', 'walk', 'rotate']
+  env = environment(gst_test_env_vars)
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'e2e-' + scenario + '.registry')
+  test('e2e/' + scenario, python3,
+    args : [meson.current_source_dir() / 'e2e/scenarios.py', scenario],
+    env : env,
+    timeout : 300,
+    suite : 'e2e',
+    depends : [reldisp_plugin],
+  )
+endforeach

@@ -27,3 +27,23 @@ foreach case : [
     depends : [reldisp_plugin],
   )
 endforeach
+
+testsrc_check = executable('reldisptestsrc-check',
+  files('elements/reldisptestsrc.c'),
+  c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
+  dependencies : [gst_check_dep, gst_video_dep, libm_dep],
+)
+foreach case : [
+    'test_same_time_same_bytes', 'test_every_format_with_truth',
+    'test_truth_messages_and_live',
+  ]
+  env = environment(gst_test_env_vars)
+  env.set('GST_CHECKS', case)
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'testsrc-' + case + '.registry')
+  test('elements/reldisptestsrc/' + case, testsrc_check,
+    env : env,
+    timeout : 120,
+    suite : 'elements',
+    depends : [reldisp_plugin],
+  )
+endforeach

@@ -19,3 +19,21 @@ foreach case : [
     suite : 'core',
   )
 endforeach
+
+scene_test = executable('test-scene',
+  files('test-scene.cpp'),
+  cpp_args : ['-UG_DISABLE_ASSERT'],
+  dependencies : [reldisp_core_dep, glib_dep],
+)
+foreach case : [
+    'deterministic', 'parallel-geometry', 'convergence-geometry',
+    'vertical-shift', 'scenarios-move', 'bad-arguments',
+  ]
+  test('scene/' + case, scene_test,
+    args : ['--tap', '-p', '/scene/' + case],
+    protocol : 'tap',
+    env : test_env,
+    timeout : 120,
+    suite : 'core',
+  )
+endforeach

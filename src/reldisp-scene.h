@@ -1,0 +1,100 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ *
+ * A deterministic synthetic 3D scene seen by two pinhole cameras, with its
+ * ground truth: a textured wall behind and textured human figures in front.
+ * The picture depends only on the time and the parameters, so two renderers
+ * (left and right) stay in sync anywhere.  No GStreamer types.
+ */
+
+#ifndef RELDISP_SCENE_H
+#define RELDISP_SCENE_H
+
+#include <stdint.h>
+
+#include "reldisp-core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum
+{
+  /* Walks back and forth between 0.7 m and 1.7 m at constant speed, arms
+   * swinging (the paper's first experiment). */
+  RELDISP_SCENARIO_WALK = 0,
+  /* Stands at 1 m and turns the shoulders about +-50 degrees (second). */
+  RELDISP_SCENARIO_ROTATE,
+  /* Stands at a fixed distance waving one arm (third). */
+  RELDISP_SCENARIO_STAND,
+  /* Two figures at different depths moving independently. */
+  RELDISP_SCENARIO_TWO
+} ReldispScenario;
+
+#define RELDISP_SCENE_MAX_FIGURES 2
+
+typedef struct
+{
+  ReldispScenario scenario;
+  double baseline;              /* metres between the cameras, > 0 */
+  double hfov;                  /* degrees, (0, 170] */
+  double convergence;           /* toe-in between the optical axes, degrees */
+  double vertical_shift;        /* right view moved down by this many px */
+  double distance;              /* metres, the stand scenario's distance */
+  double noise;                 /* sensor noise sigma, grey levels */
+  double flicker;               /* global brightness change, 0..1 */
+} ReldispSceneParams;
+
+typedef struct
+{
+  double depth;                 /* metres from the cameras' baseline */
+  /* Image disparity (left x - right x, px) of the figure's centre and of
+   * its left-most and right-most points as the left camera sees them. */
+  double disparity;
+  double leftmost_disparity;
+  double rightmost_disparity;
+  double leftmost_depth;
+  double rightmost_depth;
+  /* Image x of the left-most and right-most points in each view. */
+  double leftmost_x[2];
+  double rightmost_x[2];
+} ReldispFigureTruth;
+
+typedef struct
+{
+  int n_figures;
+  ReldispFigureTruth figures[RELDISP_SCENE_MAX_FIGURES];
+  double brightness;            /* the global gain applied this frame */
+} ReldispSceneTruth;
+
+typedef struct _ReldispScene ReldispScene;
+
+RELDISP_CORE_API void reldisp_scene_params_init_defaults (ReldispSceneParams *
+    params);
+
+RELDISP_CORE_API ReldispScene *reldisp_scene_new (const ReldispSceneParams *
+    params, const char **error_message);
+
+RELDISP_CORE_API void reldisp_scene_free (ReldispScene * scene);
+
+/* Renders one view at time t (seconds) into an 8-bit luma plane.
+ * surface, when not NULL, receives per pixel 0 for the wall and 1 + figure
+ * index for a figure (for colouring). */
+RELDISP_CORE_API ReldispStatus reldisp_scene_render (ReldispScene * scene,
+    ReldispCamera view, double t, int width, int height, uint8_t * luma,
+    int luma_stride, uint8_t * surface, int surface_stride);
+
+RELDISP_CORE_API ReldispStatus reldisp_scene_truth (ReldispScene * scene,
+    double t, int width, int height, ReldispSceneTruth * truth);
+
+/* The focal length in pixels for a frame width (from hfov). */
+RELDISP_CORE_API double reldisp_scene_focal_length (const ReldispScene *
+    scene, int width);
+
+RELDISP_CORE_API const char *reldisp_scene_last_error (const ReldispScene *
+    scene);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RELDISP_SCENE_H */

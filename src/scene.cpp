@@ -1,0 +1,554 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// The synthetic stereo scene: ray casting through two pinhole cameras onto
+// planar figures and a wall, with procedural textures fixed at creation and
+// edge pixels supersampled so that silhouettes sit at sub-pixel positions.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "reldisp-scene.h"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kCameraHeight = 1.3;  // metres above the floor
+constexpr double kWallDepth = 6.0;     // metres
+constexpr double kDeg = kPi / 180.0;
+
+// Figure geometry in its own plane: s across (m, + to the image right), y up
+// from the floor (m).
+constexpr double kTorsoHalfWidth = 0.15;
+constexpr double kShoulderS = 0.17, kShoulderY = 1.42;
+constexpr double kArmLength = 0.55, kArmRadius = 0.045;
+constexpr double kHeadY = 1.6, kHeadRadius = 0.11;
+
+uint64_t splitmix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double unit(uint64_t h) { return (h >> 11) * (1.0 / 9007199254740992.0); }
+
+// A tiling value-noise texture, generated once, sampled bilinearly.
+class Texture {
+ public:
+  Texture(uint32_t seed, int size, double mean, double contrast,
+          double stripes)
+      : size_(size), texels_(static_cast<size_t>(size) * size) {
+    std::vector<double> acc(texels_.size(), 0.0);
+    double amplitude = 1.0, total = 0.0;
+    for (int cell = size / 4; cell >= 2; cell /= 2) {
+      const int grid = size / cell;
+      for (int y = 0; y < size; y++) {
+        for (int x = 0; x < size; x++) {
+          const double gx = static_cast<double>(x) / cell;
+          const double gy = static_cast<double>(y) / cell;
+          const int x0 = static_cast<int>(gx), y0 = static_cast<int>(gy);
+          const double fx = gx - x0, fy = gy - y0;
+          auto lattice = [&](int i, int j) {
+            const uint64_t key = (static_cast<uint64_t>(seed) << 40) ^
+                                 (static_cast<uint64_t>(cell) << 32) ^
+                                 ((i % grid) * 65536u + (j % grid));
+            return unit(splitmix(key)) * 2.0 - 1.0;
+          };
+          const double top =
+              lattice(x0, y0) * (1 - fx) + lattice(x0 + 1, y0) * fx;
+          const double bottom =
+              lattice(x0, y0 + 1) * (1 - fx) + lattice(x0 + 1, y0 + 1) * fx;
+          acc[static_cast<size_t>(y) * size + x] +=
+              amplitude * (top * (1 - fy) + bottom * fy);
+        }
+      }
+      total += amplitude;
+      amplitude *= 0.6;
+    }
+    for (int y = 0; y < size; y++) {
+      const double stripe =
+          stripes > 0 ? std::sin(2 * kPi * y * stripes / size) : 0.0;
+      for (int x = 0; x < size; x++) {
+        const size_t i = static_cast<size_t>(y) * size + x;
+        texels_[i] = static_cast<float>(
+            mean + contrast * (acc[i] / total * 1.6 + 0.35 * stripe));
+      }
+    }
+  }
+
+  // u, v in texels; wraps around.
+  double at(double u, double v) const {
+    const double fu = std::floor(u), fv = std::floor(v);
+    const double du = u - fu, dv = v - fv;
+    const int x0 = wrap(static_cast<long>(fu)), y0 = wrap(static_cast<long>(fv));
+    const int x1 = wrap(x0 + 1L), y1 = wrap(y0 + 1L);
+    const double a = texel(x0, y0), b = texel(x1, y0);
+    const double c = texel(x0, y1), d = texel(x1, y1);
+    return (a * (1 - du) + b * du) * (1 - dv) + (c * (1 - du) + d * du) * dv;
+  }
+
+ private:
+  int wrap(long i) const {
+    const long m = i % size_;
+    return static_cast<int>(m < 0 ? m + size_ : m);
+  }
+  double texel(int x, int y) const {
+    return texels_[static_cast<size_t>(y) * size_ + x];
+  }
+  int size_;
+  std::vector<float> texels_;
+};
+
+struct Vec3 {
+  double x, y, z;
+};
+
+struct Figure {
+  double x, z;        // centre on the floor, metres
+  double yaw;         // rotation of the figure's plane about the vertical
+  double arm_angle[2];  // outward from hanging, [0] the -s arm, [1] the +s arm
+};
+
+// What ray casting needs of a figure, computed once per frame.
+struct FigureGeometry {
+  Figure figure;
+  double cos_yaw, sin_yaw;
+  double arm[2][4];  // shoulder and hand: ax, ay, bx, by
+};
+
+struct Camera {
+  Vec3 position;
+  double yaw;  // toward +X is positive
+  double cos_yaw, sin_yaw;
+  double focal;
+  double cx, cy;
+};
+
+bool in_capsule(double s, double y, double ax, double ay, double bx,
+                double by, double r) {
+  const double vx = bx - ax, vy = by - ay;
+  const double len2 = vx * vx + vy * vy;
+  double k = ((s - ax) * vx + (y - ay) * vy) / len2;
+  k = std::clamp(k, 0.0, 1.0);
+  const double dx = s - (ax + k * vx), dy = y - (ay + k * vy);
+  return dx * dx + dy * dy <= r * r;
+}
+
+void arm_ends(const Figure &f, int side, double &ax, double &ay, double &bx,
+              double &by) {
+  const double sign = side == 0 ? -1.0 : 1.0;
+  ax = sign * kShoulderS;
+  ay = kShoulderY;
+  bx = ax + sign * kArmLength * std::sin(f.arm_angle[side]);
+  by = ay - kArmLength * std::cos(f.arm_angle[side]);
+}
+
+FigureGeometry geometry_of(const Figure &f) {
+  FigureGeometry g;
+  g.figure = f;
+  g.cos_yaw = std::cos(f.yaw);
+  g.sin_yaw = std::sin(f.yaw);
+  for (int side = 0; side < 2; side++)
+    arm_ends(f, side, g.arm[side][0], g.arm[side][1], g.arm[side][2],
+             g.arm[side][3]);
+  return g;
+}
+
+// 0 outside; otherwise a body part: 1 legs, 2 torso, 3 head, 4 arms.
+int body_part(const FigureGeometry &g, double s, double y) {
+  if (y > kHeadY - kHeadRadius &&
+      s * s + (y - kHeadY) * (y - kHeadY) <= kHeadRadius * kHeadRadius)
+    return 3;
+  for (int side = 0; side < 2; side++) {
+    const double *a = g.arm[side];
+    if (in_capsule(s, y, a[0], a[1], a[2], a[3], kArmRadius)) return 4;
+  }
+  if (std::fabs(s) <= kTorsoHalfWidth && y >= 0.85 && y <= 1.45) return 2;
+  if (std::fabs(s) <= 0.05 && y > 1.45 && y <= 1.52) return 2;
+  if (y >= 0.0 && y < 0.86 && std::fabs(std::fabs(s) - 0.08) <= 0.06)
+    return 1;
+  return 0;
+}
+
+}  // namespace
+
+struct _ReldispScene {
+  ReldispSceneParams params;
+  Texture wall{11, 1024, 118, 45, 0};
+  Texture cloth{23, 512, 150, 55, 18};
+  Texture skin{37, 256, 178, 14, 0};
+  Texture trousers{41, 256, 72, 20, 0};
+  std::string last_error;
+  std::vector<uint8_t> ids;
+  std::vector<float> values;
+};
+
+namespace {
+
+double triangle(double phase) {
+  const double p = phase - std::floor(phase);
+  return p < 0.5 ? 2 * p : 2 - 2 * p;
+}
+
+int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
+  switch (p.scenario) {
+    case RELDISP_SCENARIO_WALK: {
+      const double swing = (10 + 8 * std::sin(2 * kPi * 1.3 * t)) * kDeg;
+      out[0] = {0.0, 0.7 + 1.0 * triangle(t / 6.0), 0.0, {swing, swing}};
+      return 1;
+    }
+    case RELDISP_SCENARIO_ROTATE: {
+      const double hang = (12 + 4 * std::sin(2 * kPi * 1.1 * t)) * kDeg;
+      out[0] = {0.0, 1.0, 50 * kDeg * std::sin(2 * kPi * t / 4.0),
+                {hang, hang}};
+      return 1;
+    }
+    case RELDISP_SCENARIO_STAND: {
+      const double wave = (20 + 14 * std::sin(2 * kPi * 0.9 * t)) * kDeg;
+      out[0] = {0.0, p.distance, 0.0, {wave, 8 * kDeg}};
+      return 1;
+    }
+    case RELDISP_SCENARIO_TWO: {
+      const double a = (10 + 10 * std::sin(2 * kPi * 1.1 * t)) * kDeg;
+      const double b = (15 + 10 * std::sin(2 * kPi * 0.8 * t + 2)) * kDeg;
+      out[0] = {-0.35 + 0.15 * std::sin(2 * kPi * 0.2 * t),
+                1.3 + 0.3 * std::sin(2 * kPi * t / 5.0), 0.0, {a, a}};
+      out[1] = {0.5 + 0.1 * std::sin(2 * kPi * 0.15 * t + 1),
+                2.6 + 0.4 * std::sin(2 * kPi * t / 7.0 + 1), 0.0, {b, b}};
+      return 2;
+    }
+  }
+  return 0;
+}
+
+Camera camera_for(const ReldispSceneParams &p, int view, int width,
+                  int height) {
+  Camera c;
+  const double sign = view == RELDISP_CAMERA_LEFT ? -1.0 : 1.0;
+  c.position = {sign * p.baseline / 2, kCameraHeight, 0.0};
+  c.yaw = -sign * p.convergence * kDeg / 2;  // both turn toward the centre
+  c.cos_yaw = std::cos(c.yaw);
+  c.sin_yaw = std::sin(c.yaw);
+  c.focal = (width / 2.0) / std::tan(p.hfov * kDeg / 2);
+  c.cx = width / 2.0;
+  c.cy = height / 2.0 + (view == RELDISP_CAMERA_RIGHT ? p.vertical_shift : 0);
+  return c;
+}
+
+// World point to image; false when behind the camera.
+bool project(const Camera &c, const Vec3 &w, double &u, double &v) {
+  const double dx = w.x - c.position.x, dy = w.y - c.position.y,
+               dz = w.z - c.position.z;
+  const double cs = std::cos(c.yaw), sn = std::sin(c.yaw);
+  const double xc = dx * cs - dz * sn;
+  const double zc = dx * sn + dz * cs;
+  if (zc <= 1e-6) return false;
+  u = c.cx + c.focal * xc / zc;
+  v = c.cy - c.focal * dy / zc;
+  return true;
+}
+
+Vec3 figure_point(const Figure &f, double s, double y) {
+  return {f.x + s * std::cos(f.yaw), y, f.z + s * std::sin(f.yaw)};
+}
+
+double brightness_at(const ReldispSceneParams &p, double t) {
+  if (p.flicker <= 0) return 1.0;
+  // Auto-exposure steps every 0.8 s plus a slow beat of the mains flicker.
+  const uint64_t step = static_cast<uint64_t>(std::floor(t / 0.8) + 1e6);
+  const double jump = unit(splitmix(step ^ 0x5eedULL)) * 2 - 1;
+  return 1.0 + p.flicker * (0.7 * jump + 0.3 * std::sin(2 * kPi * 3.0 * t));
+}
+
+struct Sample {
+  int id;
+  double value;
+};
+
+Sample cast(const _ReldispScene &scene, const Camera &cam,
+            const FigureGeometry *figures, int n, double u, double v) {
+  // Ray direction in world coordinates.
+  const double xc = (u - cam.cx) / cam.focal, yc = -(v - cam.cy) / cam.focal;
+  const double cs = cam.cos_yaw, sn = cam.sin_yaw;
+  const Vec3 dir{xc * cs + sn, yc, -xc * sn + cs};
+  const Vec3 &o = cam.position;
+
+  double nearest = std::numeric_limits<double>::infinity();
+  Sample hit{0, 0.0};
+  for (int i = 0; i < n; i++) {
+    const FigureGeometry &g = figures[i];
+    const Figure &f = g.figure;
+    const Vec3 normal{-g.sin_yaw, 0.0, g.cos_yaw};
+    const double denom = normal.x * dir.x + normal.z * dir.z;
+    if (std::fabs(denom) < 1e-9) continue;
+    const double k =
+        (normal.x * (f.x - o.x) + normal.z * (f.z - o.z)) / denom;
+    if (k <= 0 || k >= nearest) continue;
+    const Vec3 p{o.x + k * dir.x, o.y + k * dir.y, o.z + k * dir.z};
+    const double s = (p.x - f.x) * g.cos_yaw + (p.z - f.z) * g.sin_yaw;
+    const int part = body_part(g, s, p.y);
+    if (!part) continue;
+    nearest = k;
+    const double tu = (s + 1.0) * 256, tv = p.y * 256;
+    double value;
+    switch (part) {
+      case 1:
+        value = scene.trousers.at(tu, tv);
+        break;
+      case 3:
+        value = scene.skin.at(tu, tv);
+        break;
+      default:
+        value = scene.cloth.at(tu + 97 * i, tv);
+        break;
+    }
+    hit = {1 + i, value};
+  }
+  if (hit.id == 0) {
+    const double k = (kWallDepth - o.z) / dir.z;
+    const double wx = o.x + k * dir.x, wy = o.y + k * dir.y;
+    hit.value = scene.wall.at((wx + 4.0) * 128, (wy + 1.0) * 128);
+  }
+  return hit;
+}
+
+double gaussian(uint64_t key) {
+  const double u1 = std::max(unit(splitmix(key)), 1e-300);
+  const double u2 = unit(splitmix(key ^ 0xa5a5a5a5a5a5a5a5ULL));
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
+}
+
+const char *check_params(const ReldispSceneParams &p) {
+  if (p.scenario < RELDISP_SCENARIO_WALK || p.scenario > RELDISP_SCENARIO_TWO)
+    return "unknown scenario";
+  if (!(p.baseline > 0 && p.baseline <= 10)) return "baseline must be in (0, 10] m";
+  if (!(p.hfov > 0 && p.hfov <= 170)) return "hfov must be in (0, 170] degrees";
+  if (!(std::fabs(p.convergence) <= 30)) return "convergence must be within 30 degrees";
+  if (!(std::fabs(p.vertical_shift) <= 1000)) return "vertical_shift must be within 1000 px";
+  if (!(p.distance >= 0.3 && p.distance <= 5.5)) return "distance must be in [0.3, 5.5] m";
+  if (!(p.noise >= 0 && p.noise <= 100)) return "noise must be in [0, 100]";
+  if (!(p.flicker >= 0 && p.flicker <= 1)) return "flicker must be in [0, 1]";
+  return nullptr;
+}
+
+}  // namespace
+
+extern "C" {
+
+void reldisp_scene_params_init_defaults(ReldispSceneParams *params) {
+  if (!params) return;
+  params->scenario = RELDISP_SCENARIO_WALK;
+  params->baseline = 0.08;
+  params->hfov = 60.0;
+  params->convergence = 0.0;
+  params->vertical_shift = 0.0;
+  params->distance = 1.0;
+  params->noise = 0.0;
+  params->flicker = 0.0;
+}
+
+ReldispScene *reldisp_scene_new(const ReldispSceneParams *params,
+                                const char **error_message) {
+  ReldispSceneParams p;
+  reldisp_scene_params_init_defaults(&p);
+  if (params) p = *params;
+  if (const char *why = check_params(p)) {
+    if (error_message) *error_message = why;
+    return nullptr;
+  }
+  try {
+    ReldispScene *scene = new ReldispScene;
+    scene->params = p;
+    if (error_message) *error_message = "";
+    return scene;
+  } catch (const std::exception &) {
+    if (error_message) *error_message = "out of memory";
+    return nullptr;
+  }
+}
+
+void reldisp_scene_free(ReldispScene *scene) { delete scene; }
+
+const char *reldisp_scene_last_error(const ReldispScene *scene) {
+  return scene ? scene->last_error.c_str() : "scene is NULL";
+}
+
+double reldisp_scene_focal_length(const ReldispScene *scene, int width) {
+  if (!scene) return 0.0;
+  return (width / 2.0) / std::tan(scene->params.hfov * kDeg / 2);
+}
+
+ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
+                                   double t, int width, int height,
+                                   uint8_t *luma, int luma_stride,
+                                   uint8_t *surface, int surface_stride) {
+  if (!scene) return RELDISP_ERROR_INVALID_ARGUMENT;
+  if (!luma || width < 1 || height < 1 || width > RELDISP_MAX_FRAME_SIDE ||
+      height > RELDISP_MAX_FRAME_SIDE || luma_stride < width ||
+      (surface && surface_stride < width) ||
+      (view != RELDISP_CAMERA_LEFT && view != RELDISP_CAMERA_RIGHT) ||
+      !std::isfinite(t)) {
+    scene->last_error = "invalid render arguments";
+    return RELDISP_ERROR_INVALID_ARGUMENT;
+  }
+  try {
+    const ReldispSceneParams &p = scene->params;
+    Figure placed[RELDISP_SCENE_MAX_FIGURES];
+    FigureGeometry figures[RELDISP_SCENE_MAX_FIGURES];
+    const int n = figures_at(p, t, placed);
+    for (int i = 0; i < n; i++) figures[i] = geometry_of(placed[i]);
+    const Camera cam = camera_for(p, view, width, height);
+    const size_t pixels = static_cast<size_t>(width) * height;
+    scene->ids.resize(pixels);
+    scene->values.resize(pixels);
+
+    for (int y = 0; y < height; y++) {
+      for (int x = 0; x < width; x++) {
+        const Sample s = cast(*scene, cam, figures, n, x + 0.5, y + 0.5);
+        scene->ids[static_cast<size_t>(y) * width + x] =
+            static_cast<uint8_t>(s.id);
+        scene->values[static_cast<size_t>(y) * width + x] =
+            static_cast<float>(s.value);
+      }
+    }
+    // Supersample where the surface changes: silhouettes land at sub-pixel
+    // positions (steps of 1/4 px across, 1/2 px down).
+    static const double kOffsetsX[4] = {0.125, 0.375, 0.625, 0.875};
+    static const double kOffsetsY[2] = {0.25, 0.75};
+    for (int y = 0; y < height; y++) {
+      for (int x = 0; x < width; x++) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        const uint8_t id = scene->ids[i];
+        const bool edge = (x + 1 < width && scene->ids[i + 1] != id) ||
+                          (x > 0 && scene->ids[i - 1] != id) ||
+                          (y + 1 < height && scene->ids[i + width] != id) ||
+                          (y > 0 && scene->ids[i - width] != id);
+        if (!edge) continue;
+        double sum = 0.0;
+        for (double oy : kOffsetsY)
+          for (double ox : kOffsetsX)
+            sum += cast(*scene, cam, figures, n, x + ox, y + oy).value;
+        scene->values[i] = static_cast<float>(sum / 8.0);
+      }
+    }
+
+    const double gain = brightness_at(p, t);
+    const uint64_t frame_key =
+        splitmix(static_cast<uint64_t>(std::llround(t * 1e6)) * 2 +
+                 static_cast<uint64_t>(view));
+    for (int y = 0; y < height; y++) {
+      uint8_t *row = luma + static_cast<ptrdiff_t>(y) * luma_stride;
+      for (int x = 0; x < width; x++) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        double v = scene->values[i] * gain;
+        if (p.noise > 0)
+          v += p.noise * gaussian(frame_key ^ (static_cast<uint64_t>(i) << 1));
+        row[x] = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+      }
+      if (surface)
+        std::memcpy(surface + static_cast<ptrdiff_t>(y) * surface_stride,
+                    scene->ids.data() + static_cast<size_t>(y) * width, width);
+    }
+    scene->last_error.clear();
+    return RELDISP_OK;
+  } catch (const std::bad_alloc &) {
+    scene->last_error = "out of memory";
+    return RELDISP_ERROR_NO_MEMORY;
+  } catch (const std::exception &e) {
+    scene->last_error = e.what();
+    return RELDISP_ERROR_INTERNAL;
+  }
+}
+
+ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
+                                  int height, ReldispSceneTruth *truth) {
+  if (!scene || !truth || width < 1 || height < 1 || !std::isfinite(t))
+    return RELDISP_ERROR_INVALID_ARGUMENT;
+  std::memset(truth, 0, sizeof(*truth));
+  const ReldispSceneParams &p = scene->params;
+  Figure figures[RELDISP_SCENE_MAX_FIGURES];
+  const int n = figures_at(p, t, figures);
+  const Camera left = camera_for(p, RELDISP_CAMERA_LEFT, width, height);
+  const Camera right = camera_for(p, RELDISP_CAMERA_RIGHT, width, height);
+  truth->n_figures = n;
+  truth->brightness = brightness_at(p, t);
+
+  for (int i = 0; i < n; i++) {
+    const Figure &f = figures[i];
+    // The silhouette's outline, sampled: its extreme points in the left view.
+    std::vector<std::array<double, 2>> outline;
+    for (int k = 0; k < 48; k++) {
+      const double a = 2 * kPi * k / 48;
+      outline.push_back({kHeadRadius * std::cos(a),
+                         kHeadY + kHeadRadius * std::sin(a)});
+    }
+    for (int side = 0; side < 2; side++) {
+      double ax, ay, bx, by;
+      arm_ends(f, side, ax, ay, bx, by);
+      for (int k = 0; k < 48; k++) {
+        const double a = 2 * kPi * k / 48;
+        outline.push_back({ax + kArmRadius * std::cos(a), ay + kArmRadius * std::sin(a)});
+        outline.push_back({bx + kArmRadius * std::cos(a), by + kArmRadius * std::sin(a)});
+      }
+    }
+    // Straight edges are sampled along their length: a silhouette cut by
+    // the frame edge has its extreme where the edge leaves the picture.
+    auto edge = [&](double s0, double y0, double s1, double y1) {
+      for (int k = 0; k <= 32; k++)
+        outline.push_back({s0 + (s1 - s0) * k / 32, y0 + (y1 - y0) * k / 32});
+    };
+    for (double s : {-kTorsoHalfWidth, kTorsoHalfWidth}) edge(s, 0.85, s, 1.45);
+    for (double s : {-0.14, 0.14}) edge(s, 0.0, s, 0.86);
+    for (int side = 0; side < 2; side++) {
+      double ax, ay, bx, by;
+      arm_ends(f, side, ax, ay, bx, by);
+      const double len = std::hypot(bx - ax, by - ay);
+      const double nx = -(by - ay) / len * kArmRadius;
+      const double ny = (bx - ax) / len * kArmRadius;
+      edge(ax + nx, ay + ny, bx + nx, by + ny);
+      edge(ax - nx, ay - ny, bx - nx, by - ny);
+    }
+
+    ReldispFigureTruth &ft = truth->figures[i];
+    double best_min = std::numeric_limits<double>::infinity();
+    double best_max = -best_min;
+    for (const auto &pt : outline) {
+      const Vec3 w = figure_point(f, pt[0], pt[1]);
+      double ul, vl, ur, vr;
+      if (!project(left, w, ul, vl) || !project(right, w, ur, vr)) continue;
+      // Only what the left camera sees counts.
+      if (vl < 0 || vl > height || ul < 0 || ul > width) continue;
+      if (ul < best_min) {
+        best_min = ul;
+        ft.leftmost_x[0] = ul;
+        ft.leftmost_x[1] = ur;
+        ft.leftmost_disparity = ul - ur;
+        ft.leftmost_depth = w.z;
+      }
+      if (ul > best_max) {
+        best_max = ul;
+        ft.rightmost_x[0] = ul;
+        ft.rightmost_x[1] = ur;
+        ft.rightmost_disparity = ul - ur;
+        ft.rightmost_depth = w.z;
+      }
+    }
+    double ul, vl, ur, vr;
+    const Vec3 centre{f.x, 1.2, f.z};
+    project(left, centre, ul, vl);
+    project(right, centre, ur, vr);
+    ft.depth = f.z;
+    ft.disparity = ul - ur;
+  }
+  return RELDISP_OK;
+}
+
+}  // extern "C"
