@@ -201,9 +201,9 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     result->state = RELDISP_FRAME_ANALYSED;
     const reldisp::MotionSettings settings = motion_settings(a->params);
     for (int c = 0; c < 2; c++) {
+      // Analysing also makes the frame the camera's next reference.
       a->cameras[c].analyse(*frames[c], settings, result->cameras[c], masks[c],
                             mask_strides[c]);
-      a->cameras[c].store_reference(*frames[c]);
     }
     const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
     const ReldispCameraMotion &r = result->cameras[RELDISP_CAMERA_RIGHT];

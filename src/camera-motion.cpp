@@ -2,6 +2,8 @@
 
 #include "camera-motion.hpp"
 
+#include "motion-kernels.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -26,7 +28,7 @@ constexpr double kMinimumAutomaticThreshold = 4.0;
 
 // Enough rows for a stable median at any frame size, few enough to cost a
 // small fraction of the main pass.
-constexpr int kNoiseSampleTargetPixels = 1 << 16;
+constexpr int kNoiseSampleTargetPixels = 1 << 14;
 
 double refine_low_edge(const float *mass, int first, int last, int radius) {
   const int end = std::min(first + radius, last);
@@ -111,25 +113,48 @@ void CameraMotion::store_reference(const ReldispPlane &frame) {
   have_reference_ = true;
 }
 
+namespace {
+
+// Samples a Gaussian within 2 sigma and quantises it to integer weights with
+// the given sum; the centre takes the rounding so the kernel stays symmetric
+// and sums exactly, which keeps half-plateau crossings unbiased.
+std::vector<uint16_t> quantised_gaussian(double sigma, int radius, int sum) {
+  std::vector<double> g(2 * radius + 1);
+  double total = 0.0;
+  for (int k = -radius; k <= radius; k++)
+    total += g[k + radius] =
+        sigma > 0.0 ? std::exp(-0.5 * k * k / (sigma * sigma)) : 1.0;
+  std::vector<uint16_t> w(g.size());
+  int outer = 0;
+  for (int k = 1; k <= radius; k++) {
+    const int v = static_cast<int>(std::lround(g[radius + k] / total * sum));
+    w[radius + k] = w[radius - k] = static_cast<uint16_t>(v);
+    outer += 2 * v;
+  }
+  w[radius] = static_cast<uint16_t>(sum - outer);
+  return w;
+}
+
+}  // namespace
+
+int filter_radius(double sigma) {
+  return sigma > 0.0 ? static_cast<int>(std::ceil(2.0 * sigma)) : 0;
+}
+
+std::vector<uint16_t> filter_weights(double sigma, int sum) {
+  return quantised_gaussian(sigma, filter_radius(sigma), sum);
+}
+
 void CameraMotion::prepare_kernel(double sigma) {
   if (sigma == kernel_sigma_) return;
   kernel_sigma_ = sigma;
-  radius_ = sigma > 0.0 ? static_cast<int>(std::ceil(3.0 * sigma)) : 0;
-  kernel_.assign(2 * radius_ + 1, 0.0f);
-  if (radius_ == 0) {
-    kernel_[0] = 1.0f;
-  } else {
-    double sum = 0.0;
-    for (int k = -radius_; k <= radius_; k++) {
-      const double w = std::exp(-0.5 * k * k / (sigma * sigma));
-      kernel_[k + radius_] = static_cast<float>(w);
-      sum += w;
-    }
-    for (float &w : kernel_) w = static_cast<float>(w / sum);
-  }
-  double energy_1d = 0.0;
-  for (float w : kernel_) energy_1d += static_cast<double>(w) * w;
-  kernel_energy_ = energy_1d * energy_1d;
+  radius_ = filter_radius(sigma);
+  kernel_h_ = filter_weights(sigma, kHorizontalWeightSum);
+  kernel_v_ = filter_weights(sigma, kVerticalWeightSum);
+  double eh = 0.0, ev = 0.0;
+  for (uint16_t w : kernel_h_) eh += (w / 256.0) * (w / 256.0);
+  for (uint16_t w : kernel_v_) ev += (w / 64.0) * (w / 64.0);
+  kernel_energy_ = eh * ev;
 }
 
 double CameraMotion::estimate_noise_sigma(const ReldispPlane &frame) const {
@@ -185,84 +210,79 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   const int taps = 2 * r + 1;
 
   padded_row_.resize(static_cast<size_t>(w) + 2 * r);
+  raw_ring_.resize(static_cast<size_t>(taps) * w);
   ring_.resize(static_cast<size_t>(taps) * w);
   filtered_row_.resize(w);
-  column_count_.assign(w, 0);
-  column_mass_.assign(w, 0.0f);
+  column_count16_.assign(w, 0);
+  column_mass32_.assign(w, 0);
   row_count_.assign(h, 0);
   row_mass_.assign(h, 0.0f);
 
+  // Before the pass below overwrites the reference.
   const double noise_sigma = estimate_noise_sigma(frame);
   const double threshold =
       settings.threshold > 0
           ? settings.threshold
           : automatic_threshold(noise_sigma, settings.noise_factor);
-  const float threshold_f = static_cast<float>(threshold);
-  const float *kernel = kernel_.data();
+  // The filtered difference is in 1/256 grey levels; a pixel's own
+  // difference (whole grey levels) passes when it is above the threshold.
+  const uint16_t threshold_q8 = static_cast<uint16_t>(
+      std::min(65280L, std::lround(threshold * 256.0)));
+  const uint8_t raw_minimum =
+      static_cast<uint8_t>(std::min(255, threshold_q8 / 256 + 1));
 
-  auto filter_row_horizontally = [&](int y, float *dst) {
-    const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
-    const uint8_t *b = reference_.data() + static_cast<size_t>(y) * w;
-    float *padded = padded_row_.data();
-    for (int x = 0; x < w; x++)
-      padded[x + r] = static_cast<float>(std::abs(a[x] - b[x]));
-    for (int i = 0; i < r; i++) {
-      padded[i] = padded[r];
-      padded[w + r + i] = padded[w + r - 1];
-    }
-    for (int x = 0; x < w; x++) {
-      float sum = 0.0f;
-      for (int k = 0; k < taps; k++) sum += kernel[k] * padded[x + k];
-      dst[x] = sum;
-    }
-  };
-
+  uint8_t *padded = padded_row_.data();
   int next_row = 0;
-  float *filtered = filtered_row_.data();
-  int32_t *column_count = column_count_.data();
-  float *column_mass = column_mass_.data();
   uint32_t moving = 0;
   for (int y = 0; y < h; y++) {
     const int needed = std::min(y + r, h - 1);
-    for (; next_row <= needed; next_row++)
-      filter_row_horizontally(
-          next_row, ring_.data() + static_cast<size_t>(next_row % taps) * w);
+    for (; next_row <= needed; next_row++) {
+      const size_t slot = static_cast<size_t>(next_row % taps) * w;
+      uint8_t *ref = reference_.data() + static_cast<size_t>(next_row) * w;
+      const uint8_t *cur =
+          frame.data + static_cast<ptrdiff_t>(next_row) * frame.stride;
+      // The difference, and the current row becomes the next reference:
+      // one pass, no separate copy of the frame.
+      kernels::difference_and_store(cur, ref, padded + r, w);
+      std::memcpy(raw_ring_.data() + slot, padded + r, w);
+      for (int i = 0; i < r; i++) {
+        padded[i] = padded[r];
+        padded[w + r + i] = padded[w + r - 1];
+      }
+      kernels::filter_row(padded, kernel_h_.data(), taps, w,
+                          ring_.data() + slot);
+    }
 
-    std::fill(filtered, filtered + w, 0.0f);
+    const uint16_t *rows[kMaxTaps];
     for (int k = -r; k <= r; k++) {
       const int j = std::clamp(y + k, 0, h - 1);
-      const float *src = ring_.data() + static_cast<size_t>(j % taps) * w;
-      const float weight = kernel[k + r];
-      for (int x = 0; x < w; x++) filtered[x] += weight * src[x];
+      rows[k + r] = ring_.data() + static_cast<size_t>(j % taps) * w;
     }
+    kernels::filter_column(rows, kernel_v_.data(), taps, w,
+                           filtered_row_.data());
 
-    // A pixel moves when its filtered difference passes the threshold and so
-    // does its own: the filter suppresses noise, and the second test keeps
-    // it from spreading one hot pixel over the rows and columns around it.
-    // The crossings are refined on the filtered values alone, which keep the
-    // edge's symmetric profile.
-    const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
-    const uint8_t *b = reference_.data() + static_cast<size_t>(y) * w;
+    const uint8_t *raw = raw_ring_.data() + static_cast<size_t>(y % taps) * w;
     uint8_t *mask_row =
         mask ? mask + static_cast<ptrdiff_t>(y) * mask_stride : nullptr;
-    int32_t row_count = 0;
-    float row_mass = 0.0f;
-    for (int x = 0; x < w; x++) {
-      const float v = filtered[x];
-      const bool above = v > threshold_f;
-      const bool is_moving =
-          above && static_cast<float>(std::abs(a[x] - b[x])) > threshold_f;
-      const float kept = above ? v : 0.0f;
-      column_count[x] += is_moving;
-      column_mass[x] += kept;
-      row_count += is_moving;
-      row_mass += kept;
-      if (mask_row) mask_row[x] = is_moving ? 255 : 0;
-    }
+    uint32_t row_mass = 0;
+    const int row_count = kernels::threshold_and_project(
+        filtered_row_.data(), raw, w, threshold_q8, raw_minimum,
+        column_count16_.data(), column_mass32_.data(), &row_mass, mask_row);
     row_count_[y] = row_count;
-    row_mass_[y] = row_mass;
+    row_mass_[y] = static_cast<float>(row_mass);
     moving += static_cast<uint32_t>(row_count);
   }
+  // The reference is the frame just analysed now.
+  have_reference_ = true;
+
+  column_count_.resize(w);
+  column_mass_.resize(w);
+  for (int x = 0; x < w; x++) {
+    column_count_[x] = column_count16_[x];
+    column_mass_[x] = static_cast<float>(column_mass32_[x]);
+  }
+  int32_t *column_count = column_count_.data();
+  float *column_mass = column_mass_.data();
 
   std::memset(&out, 0, sizeof(out));
   out.threshold = threshold;

@@ -31,8 +31,9 @@ class CameraMotion {
   // Throws std::bad_alloc; the frame was validated by the caller.
   void store_reference(const ReldispPlane &frame);
 
-  // Differences frame against the stored reference (same size) and fills out.
-  // mask, when not null, receives 255 for moving pixels and 0 elsewhere.
+  // Differences frame against the stored reference (same size), fills out,
+  // and makes frame the new reference.  mask, when not null, receives 255
+  // for moving pixels and 0 elsewhere.
   void analyse(const ReldispPlane &frame, const MotionSettings &settings,
                ReldispCameraMotion &out, uint8_t *mask, int mask_stride);
 
@@ -46,15 +47,22 @@ class CameraMotion {
   int height_ = 0;
   std::vector<uint8_t> reference_;
 
+  // The separable filter in fixed point: horizontal weights sum to 256, the
+  // vertical ones to 64, so every intermediate fits 16 bits and the filtered
+  // difference comes out in 1/256 grey levels.
   double kernel_sigma_ = -1.0;
-  std::vector<float> kernel_;  // 2 * radius + 1 weights, sum 1
   int radius_ = 0;
-  double kernel_energy_ = 1.0;  // sum of squared 2D weights
+  std::vector<uint16_t> kernel_h_;
+  std::vector<uint16_t> kernel_v_;
+  double kernel_energy_ = 1.0;  // sum of squared 2D weights (as fractions)
 
   // Scratch reused across frames so the hot path does not allocate.
-  std::vector<float> padded_row_;
-  std::vector<float> ring_;  // (2 * radius + 1) horizontally filtered rows
-  std::vector<float> filtered_row_;
+  std::vector<uint8_t> padded_row_;
+  std::vector<uint8_t> raw_ring_;      // (2r + 1) rows of |difference|
+  std::vector<uint16_t> ring_;         // (2r + 1) horizontally filtered rows
+  std::vector<uint16_t> filtered_row_;
+  std::vector<uint16_t> column_count16_;
+  std::vector<uint32_t> column_mass32_;
   std::vector<int32_t> column_count_;
   std::vector<float> column_mass_;
   std::vector<int32_t> row_count_;
@@ -65,6 +73,10 @@ class CameraMotion {
 // in column (row) i, mass[i] the sum of their filtered differences.  Returns
 // false when no entry reaches min_pixels.  first/last are the integer
 // extremities, lo/hi the refined edges in [i, i + 1) coordinates.
+// The filter's radius and its weights quantised to the given sum.
+int filter_radius(double sigma);
+std::vector<uint16_t> filter_weights(double sigma, int sum);
+
 bool profile_extremities(const int32_t *count, const float *mass, int n,
                          int min_pixels, int search_radius, int &first,
                          int &last, double &lo, double &hi);

@@ -541,7 +541,7 @@ ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
         ft.rightmost_depth = w.z;
       }
     }
-    double ul, vl, ur, vr;
+    double ul = 0, vl = 0, ur = 0, vr = 0;
     const Vec3 centre{f.x, 1.2, f.z};
     project(left, centre, ul, vl);
     project(right, centre, ur, vr);

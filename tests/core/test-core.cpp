@@ -24,10 +24,10 @@ namespace {
 constexpr double kEdgeTolerance = 0.25;
 // Median disparity error on shifted textures: the requirement.
 constexpr double kDisparityTolerance = 0.25;
-// The reference below accumulates in double over the full 2D kernel, the core
-// in float over a separable one; a pixel within float rounding of the
-// threshold may flip, which moves a half-plateau crossing by a few
-// hundredths of a pixel at most.
+// The reference below accumulates in double over the full 2D kernel; the
+// core filters separably in 16-bit fixed point, rounding to 1/4 grey level
+// between the passes.  A pixel within that rounding of the threshold may
+// flip, which moves a half-plateau crossing by a few hundredths of a pixel.
 constexpr double kReferenceTolerance = 0.05;
 
 constexpr int64_t kFrameNs = 33333333;
@@ -76,14 +76,23 @@ struct ReferenceBox {
   long moving;
 };
 
-std::vector<double> reference_kernel(double sigma) {
-  const int radius = static_cast<int>(std::ceil(3.0 * sigma));
+// The filter as specified: a Gaussian sampled within 2 sigma, quantised to
+// 1/256 (horizontal) or 1/64 (vertical) with the centre weight taking the
+// rounding so that the weights sum to one.
+std::vector<double> reference_kernel(double sigma, int sum) {
+  const int radius = static_cast<int>(std::ceil(2.0 * sigma));
   if (radius == 0) return {1.0};
-  std::vector<double> k(2 * radius + 1);
-  double sum = 0.0;
+  std::vector<double> g(2 * radius + 1), k(2 * radius + 1);
+  double total = 0.0;
   for (int i = -radius; i <= radius; i++)
-    sum += k[i + radius] = std::exp(-(i * i) / (2.0 * sigma * sigma));
-  for (double &v : k) v /= sum;
+    total += g[i + radius] = std::exp(-(i * i) / (2.0 * sigma * sigma));
+  double outer = 0.0;
+  for (int i = 1; i <= radius; i++) {
+    const double q = std::round(g[radius + i] / total * sum) / sum;
+    k[radius + i] = k[radius - i] = q;
+    outer += 2 * q;
+  }
+  k[radius] = 1.0 - outer;
   return k;
 }
 
@@ -105,8 +114,9 @@ double reference_low(const std::vector<double> &mass, int first, int last,
 ReferenceBox reference_motion(const Image &previous, const Image &current,
                               double sigma, double threshold, int min_pixels) {
   const int w = current.width, h = current.height;
-  const std::vector<double> k = reference_kernel(sigma);
-  const int r = static_cast<int>(k.size() / 2);
+  const std::vector<double> kh = reference_kernel(sigma, 256);
+  const std::vector<double> kv = reference_kernel(sigma, 64);
+  const int r = static_cast<int>(kh.size() / 2);
   std::vector<double> diff(static_cast<size_t>(w) * h);
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)
@@ -122,7 +132,7 @@ ReferenceBox reference_motion(const Image &previous, const Image &current,
         for (int i = -r; i <= r; i++) {
           const int yy = std::clamp(y + j, 0, h - 1);
           const int xx = std::clamp(x + i, 0, w - 1);
-          v += k[j + r] * k[i + r] * diff[yy * w + xx];
+          v += kv[j + r] * kh[i + r] * diff[yy * w + xx];
         }
       if (v > threshold) {
         column_mass[x] += v;

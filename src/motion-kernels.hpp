@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// The per-row loops of the motion pass, written so that the compiler
+// vectorises them (16-bit lanes); built for AVX2 and for the baseline, the
+// better one chosen when the library loads.
+
+#pragma once
+
+#include <cstdint>
+
+namespace reldisp {
+
+constexpr int kHorizontalWeightSum = 256;
+constexpr int kVerticalWeightSum = 64;
+// blur_sigma <= 20 gives radius <= 40.
+constexpr int kMaxTaps = 81;
+
+namespace kernels {
+
+// diff[x] = |cur[x] - ref[x]|, then ref[x] = cur[x].
+void difference_and_store(const uint8_t *cur, uint8_t *ref, uint8_t *diff,
+                          int width);
+
+// out[x] = (sum_k weights[k] * padded[x + k] + 32) >> 6: 1/4 grey levels.
+void filter_row(const uint8_t *padded, const uint16_t *weights, int taps,
+                int width, uint16_t *out);
+
+// out[x] = sum_k weights[k] * rows[k][x]: 1/256 grey levels.
+void filter_column(const uint16_t *const *rows, const uint16_t *weights,
+                   int taps, int width, uint16_t *out);
+
+// A pixel is above when filtered > threshold, moving when also
+// raw >= raw_minimum.  Adds moving to column_count and above values to
+// column_mass, writes the mask (255 moving) when not null, returns the
+// row's moving count and stores its above mass.
+int threshold_and_project(const uint16_t *filtered, const uint8_t *raw,
+                          int width, uint16_t threshold, uint8_t raw_minimum,
+                          uint16_t *column_count, uint32_t *column_mass,
+                          uint32_t *row_mass, uint8_t *mask);
+
+}  // namespace kernels
+}  // namespace reldisp
