@@ -46,9 +46,9 @@ pkgconfig = import('pkgconfig')
 subdir('src')
 subdir('gst')
 subdir('tests/common')
-if get_option('tests').allowed()
-  subdir('tests')
-endif
 if get_option('examples').allowed()
   subdir('examples')
+endif
+if get_option('tests').allowed()
+  subdir('tests')
 endif

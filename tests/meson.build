@@ -3,6 +3,7 @@ test_env.set('G_DEBUG', 'gc-friendly')
 test_env.set('MALLOC_CHECK_', '2')
 
 subdir('core')
+subdir('bench')
 
 # Element tests are isolated: no system registry, a registry file per test,
 # only this build's plugin and GStreamer's own plugin folder (videotestsrc,
@@ -18,18 +19,44 @@ subdir('check')
 
 # The examples run headless, so that none of them rots.
 python3 = find_program('/usr/bin/python3')
-if true
+sh = find_program('sh')
+examples_dir = meson.project_source_root() / 'examples'
+example_tests = {
+  'python-read-disparity' : [python3,
+    [examples_dir / 'python/read-disparity.py', '--frames', '40', '--expect', '8']],
+  'python-plot-distance' : [python3,
+    [examples_dir / 'python/plot-distance.py', '--no-live', '--frames', '60',
+     '--png', meson.current_build_dir() / 'plot-distance.png',
+     '--csv', meson.current_build_dir() / 'plot-distance.csv']],
+  'launch-scripts' : [sh,
+    [meson.current_source_dir() / 'examples/launch-scripts.sh', examples_dir,
+     meson.current_build_dir() / 'launch-scripts']],
+}
+if is_variable('print_distance')
+  example_tests += {'c-print-distance' : [print_distance, []]}
+endif
+foreach name, spec : example_tests
   env = environment(gst_test_env_vars)
-  env.set('GST_REGISTRY', meson.current_build_dir() / 'python-read-disparity.registry')
-  test('examples/python-read-disparity', python3,
-    args : [meson.project_source_root() / 'examples/python/read-disparity.py',
-      '--frames', '40', '--expect', '8'],
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'example-' + name + '.registry')
+  env.set('MPLBACKEND', 'Agg')
+  test('examples/' + name, spec[0],
+    args : spec[1],
     env : env,
-    timeout : 120,
+    timeout : 180,
     suite : 'examples',
     depends : [reldisp_plugin],
   )
-endif
+endforeach
+
+# What `meson install` gives a user, checked in a temporary root.
+test('install', sh,
+  args : [meson.current_source_dir() / 'install/check-install.sh',
+    meson.project_build_root(), meson.project_source_root(),
+    meson.current_build_dir() / 'install-check', gst_system_plugins],
+  timeout : 300,
+  suite : 'install',
+  is_parallel : false,
+)
 
 foreach scenario : ['stand', 'walk', 'rotate']
   env = environment(gst_test_env_vars)

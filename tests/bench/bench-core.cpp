@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// Core benchmark: reldisp's motion pass per stereo pair against a naive
+// composition of the paper's steps with OpenCV (absdiff, GaussianBlur 5x5,
+// threshold, extent scan) and against copying the two frames (the floor).
+// One thread, frames rendered before timing, the three methods interleaved
+// in each repetition so that their ratios hold on a noisy machine.
+//
+//   bench-core [--reps N] [--pairs N]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "reldisp-core.h"
+#include "synthetic-stereo.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Sequence {
+  int width, height;
+  std::vector<synthetic::Image> left, right;
+};
+
+Sequence render_sequence(int width, int height, int frames) {
+  Sequence s{width, height, {}, {}};
+  synthetic::Texture wall(1, 110, 50, 12), body(2, 160, 60, 6);
+  std::mt19937 rng(7);
+  for (int i = 0; i < frames; i++) {
+    synthetic::Image l(width, height), r(width, height);
+    const double x = width * 0.3 + width * 0.01 * i;
+    const synthetic::Rect in_right{x, height * 0.2, x + width * 0.3,
+                                   height * 0.85};
+    const synthetic::Rect in_left{in_right.x0 + width * 0.03, in_right.y0,
+                                  in_right.x1 + width * 0.03, in_right.y1};
+    synthetic::render(l, &wall, 0, in_left, &body, 0);
+    synthetic::render(r, &wall, 0, in_right, &body, 0);
+    synthetic::add_noise(l, 2.0, rng);
+    synthetic::add_noise(r, 2.0, rng);
+    s.left.push_back(std::move(l));
+    s.right.push_back(std::move(r));
+  }
+  return s;
+}
+
+// The paper's steps as one would first write them with OpenCV.
+struct Naive {
+  cv::Mat diff, blurred, mask, column_max;
+  double checksum = 0;
+
+  void camera(const synthetic::Image &previous, const synthetic::Image &current) {
+    const cv::Mat a(current.height, current.width, CV_8UC1,
+                    const_cast<uint8_t *>(current.pixels.data()), current.stride);
+    const cv::Mat b(previous.height, previous.width, CV_8UC1,
+                    const_cast<uint8_t *>(previous.pixels.data()), previous.stride);
+    cv::absdiff(a, b, diff);
+    cv::GaussianBlur(diff, blurred, cv::Size(5, 5), 1.0);
+    cv::threshold(blurred, mask, 12, 255, cv::THRESH_BINARY);
+    cv::reduce(mask, column_max, 0, cv::REDUCE_MAX);
+    int first = -1, last = -1;
+    const uint8_t *c = column_max.ptr<uint8_t>(0);
+    for (int x = 0; x < column_max.cols; x++)
+      if (c[x]) {
+        if (first < 0) first = x;
+        last = x;
+      }
+    checksum += first + last;
+  }
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Figures {
+  std::string name;
+  std::vector<double> per_pair_ms;
+};
+
+void run_size(int width, int height, int reps, int pairs) {
+  const int frames = 16;
+  const Sequence seq = render_sequence(width, height, frames);
+  ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  Naive naive;
+  std::vector<uint8_t> copy_left(static_cast<size_t>(width) * height);
+  std::vector<uint8_t> copy_right(copy_left.size());
+  volatile uint8_t sink = 0;
+  ReldispResult result;
+  int64_t timestamp = 0;
+
+  auto core = [&](int i) {
+    const auto &l = seq.left[i % frames], &r = seq.right[i % frames];
+    const ReldispPlane pl{l.pixels.data(), width, height, l.stride};
+    const ReldispPlane pr{r.pixels.data(), width, height, r.stride};
+    reldisp_analyzer_process(analyzer, &pl, &pr, timestamp += 33333333,
+                             &result);
+  };
+  auto opencv = [&](int i) {
+    naive.camera(seq.left[(i + frames - 1) % frames], seq.left[i % frames]);
+    naive.camera(seq.right[(i + frames - 1) % frames], seq.right[i % frames]);
+  };
+  auto floor = [&](int i) {
+    std::memcpy(copy_left.data(), seq.left[i % frames].pixels.data(),
+                copy_left.size());
+    std::memcpy(copy_right.data(), seq.right[i % frames].pixels.data(),
+                copy_right.size());
+    sink = sink + copy_left[i % copy_left.size()] + copy_right[0];
+  };
+
+  std::vector<Figures> figures = {{"reldisp core", {}},
+                                  {"naive OpenCV composition", {}},
+                                  {"memcpy of both frames (floor)", {}}};
+  const std::function<void(int)> methods[] = {core, opencv, floor};
+  for (int i = 0; i < frames; i++) core(i);  // warm up, allocate
+  for (int rep = 0; rep < reps; rep++) {
+    for (size_t m = 0; m < 3; m++) {
+      for (int i = 0; i < frames; i++) methods[m](i);
+      const auto t0 = Clock::now();
+      for (int i = 0; i < pairs; i++) methods[m](i);
+      const double ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      figures[m].per_pair_ms.push_back(ms / pairs);
+    }
+  }
+  reldisp_analyzer_free(analyzer);
+
+  std::printf("\n%dx%d GRAY8, %d repetitions of %d stereo pairs\n", width,
+              height, reps, pairs);
+  std::printf("| method | median ms/pair | min | max |\n| --- | --- | --- | --- |\n");
+  for (const Figures &f : figures) {
+    const auto [lo, hi] =
+        std::minmax_element(f.per_pair_ms.begin(), f.per_pair_ms.end());
+    std::printf("| %s | %.4f | %.4f | %.4f |\n", f.name.c_str(),
+                median(f.per_pair_ms), *lo, *hi);
+  }
+  const double c = median(figures[0].per_pair_ms);
+  const double n = median(figures[1].per_pair_ms);
+  const double m = median(figures[2].per_pair_ms);
+  std::printf("naive / reldisp = %.2fx (target >= 10x); reldisp / memcpy = "
+              "%.2fx (target <= 8x)\n",
+              n / c, c / m);
+  (void)naive.checksum;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  int reps = 9, pairs = 100;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--reps")) reps = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--pairs")) pairs = std::max(1, std::atoi(argv[i + 1]));
+  }
+  cv::setNumThreads(1);
+  std::printf("bench-core: one thread; OpenCV %s\n", CV_VERSION);
+  run_size(640, 480, reps, pairs);
+  run_size(1920, 1080, reps, std::max(1, pairs / 4));
+  return 0;
+}
