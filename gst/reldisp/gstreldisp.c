@@ -1273,12 +1273,14 @@ annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
     gboolean left_ok = o && o->leftmost_valid;
     gboolean right_ok = o && o->rightmost_valid;
 
+    /* The box first, so the extremity lines (the paper's Figure 2) stay
+     * visible along their whole height. */
+    reldisp_canvas_rectangle (canvas, x_offset + m->x0, m->y0,
+        x_offset + m->x1, m->y1, COLOUR_BOX, thickness);
     reldisp_canvas_line (canvas, x_offset + m->x0, 0, x_offset + m->x0,
         height, left_ok ? COLOUR_VALID : COLOUR_INVALID, thickness);
     reldisp_canvas_line (canvas, x_offset + m->x1, 0, x_offset + m->x1,
         height, right_ok ? COLOUR_VALID : COLOUR_INVALID, thickness);
-    reldisp_canvas_rectangle (canvas, x_offset + m->x0, m->y0,
-        x_offset + m->x1, m->y1, COLOUR_BOX, thickness);
   }
 
   if (o && o->valid) {
