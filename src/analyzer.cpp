@@ -78,16 +78,19 @@ void fill_object(const ReldispParams &p, int width,
   object.left = left;
   object.right = right;
 
-  const bool same_rows =
+  // The same object in both views (same rows), and a frame whose motion
+  // means something (no global brightness change).
+  const bool comparable =
       std::fabs(left.y0 - right.y0) <= p.vertical_tolerance &&
-      std::fabs(left.y1 - right.y1) <= p.vertical_tolerance;
+      std::fabs(left.y1 - right.y1) <= p.vertical_tolerance &&
+      !left.brightness_change && !right.brightness_change;
 
   object.leftmost_disparity = left.x0 - right.x0;
   object.rightmost_disparity = left.x1 - right.x1;
   object.leftmost_valid =
-      same_rows && !left.left_at_border && !right.left_at_border;
+      comparable && !left.left_at_border && !right.left_at_border;
   object.rightmost_valid =
-      same_rows && !left.right_at_border && !right.right_at_border;
+      comparable && !left.right_at_border && !right.right_at_border;
 
   double offset_sum = 0.0;
   int offsets = 0;

@@ -30,6 +30,11 @@ constexpr double kMinimumAutomaticThreshold = 4.0;
 // small fraction of the main pass.
 constexpr int kNoiseSampleTargetPixels = 1 << 14;
 
+// A median signed difference this large (grey levels) is a global change of
+// brightness, not sensor noise: the median of pure noise stays within a few
+// hundredths of a level over the sample.
+constexpr double kBrightnessChangeLevel = 1.5;
+
 double refine_low_edge(const float *mass, int first, int last, int radius) {
   const int end = std::min(first + radius, last);
   float plateau = 0.0f;
@@ -157,10 +162,38 @@ void CameraMotion::prepare_kernel(double sigma) {
   kernel_energy_ = eh * ev;
 }
 
-double CameraMotion::estimate_noise_sigma(const ReldispPlane &frame) const {
-  // A robust estimate: the median of |difference| over a subsample of rows.
-  // Moving pixels are a minority of the frame and barely move the median.
-  std::array<uint32_t, 256> histogram{};
+namespace {
+
+// Interpolated median of a histogram of integer levels first..first+n-1:
+// level k stands for [k - 0.5, k + 0.5) (level 0 for [0, 0.5) when it is
+// the lowest level of a histogram of magnitudes).
+double histogram_median(const uint32_t *histogram, int n, int first,
+                        uint32_t samples, bool magnitudes) {
+  const double half = samples * 0.5;
+  double cumulative = 0.0;
+  for (int i = 0; i < n; i++) {
+    const double next = cumulative + histogram[i];
+    if (next >= half && histogram[i] > 0) {
+      const int k = first + i;
+      const bool zero_bin = magnitudes && k == 0;
+      const double low = zero_bin ? 0.0 : k - 0.5;
+      const double width = zero_bin ? 0.5 : 1.0;
+      return low + width * (half - cumulative) / histogram[i];
+    }
+    cumulative = next;
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
+    const ReldispPlane &frame) const {
+  // Robust estimates over a subsample of rows: the median of |difference|
+  // gives the noise, the median of the signed difference a global change of
+  // brightness.  Moving pixels are a minority and barely move either.
+  std::array<uint32_t, 256> magnitudes{};
+  std::array<uint32_t, 511> signed_levels{};
   const int64_t pixels = static_cast<int64_t>(width_) * height_;
   const int step = static_cast<int>(
       std::clamp<int64_t>(pixels / kNoiseSampleTargetPixels, 1, height_));
@@ -168,25 +201,18 @@ double CameraMotion::estimate_noise_sigma(const ReldispPlane &frame) const {
   for (int y = 0; y < height_; y += step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
     const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
-    for (int x = 0; x < width_; x++) histogram[std::abs(a[x] - b[x])]++;
+    for (int x = 0; x < width_; x++) {
+      const int d = a[x] - b[x];
+      magnitudes[std::abs(d)]++;
+      signed_levels[d + 255]++;
+    }
     samples += width_;
   }
-  // Interpolated median: integer level k stands for [k - 0.5, k + 0.5), and
-  // level 0 for [0, 0.5).
-  const double half = samples * 0.5;
-  double cumulative = 0.0;
-  for (int k = 0; k < 256; k++) {
-    const double next = cumulative + histogram[k];
-    if (next >= half && histogram[k] > 0) {
-      const double low = k == 0 ? 0.0 : k - 0.5;
-      const double width = k == 0 ? 0.5 : 1.0;
-      const double median =
-          low + width * (half - cumulative) / static_cast<double>(histogram[k]);
-      return median / kHalfNormalMedian;
-    }
-    cumulative = next;
-  }
-  return 0.0;
+  NoiseEstimate e;
+  e.sigma = histogram_median(magnitudes.data(), 256, 0, samples, true) /
+            kHalfNormalMedian;
+  e.shift = histogram_median(signed_levels.data(), 511, -255, samples, false);
+  return e;
 }
 
 double CameraMotion::automatic_threshold(double noise_sigma,
@@ -219,7 +245,8 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   row_mass_.assign(h, 0.0f);
 
   // Before the pass below overwrites the reference.
-  const double noise_sigma = estimate_noise_sigma(frame);
+  const NoiseEstimate noise = estimate_noise(frame);
+  const double noise_sigma = noise.sigma;
   const double threshold =
       settings.threshold > 0
           ? settings.threshold
@@ -287,6 +314,10 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   std::memset(&out, 0, sizeof(out));
   out.threshold = threshold;
   out.noise_sigma = noise_sigma;
+  out.brightness_shift = noise.shift;
+  // Auto-exposure or flicker moves every pixel: the whole frame "moves", so
+  // no extremity in it means anything.
+  out.brightness_change = std::fabs(noise.shift) >= kBrightnessChangeLevel;
   out.moving_pixels = moving;
 
   const int search_radius = r + 2;

@@ -39,7 +39,11 @@ class CameraMotion {
 
  private:
   void prepare_kernel(double sigma);
-  double estimate_noise_sigma(const ReldispPlane &frame) const;
+  struct NoiseEstimate {
+    double sigma;  // of the temporal difference, grey levels
+    double shift;  // median signed difference, grey levels
+  };
+  NoiseEstimate estimate_noise(const ReldispPlane &frame) const;
   double automatic_threshold(double noise_sigma, double noise_factor) const;
 
   bool have_reference_ = false;

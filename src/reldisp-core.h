@@ -122,6 +122,11 @@ typedef struct
    * deviation of the temporal difference noise (grey levels). */
   double threshold;
   double noise_sigma;
+  /* Median signed difference of the frame (grey levels), and whether it is
+   * large enough to be a global brightness change (auto-exposure, flicker):
+   * then no pair of this frame is used. */
+  double brightness_shift;
+  int brightness_change;
 } ReldispCameraMotion;
 
 typedef struct

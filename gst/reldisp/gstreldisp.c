@@ -50,6 +50,8 @@
  *   that camera's pixels): only when that camera saw motion
  * - `vertical-offset` (gdouble): left minus right top/bottom extremities
  * - `left-motion`, `right-motion` (gboolean): each camera saw motion
+ * - `brightness-change` (gboolean): a camera's whole picture changed
+ *   brightness (auto-exposure, flicker): nothing is measured on that frame
  * - `state` (string): "analysed", "first", "stale", "reset-size",
  *   "reset-time" or, for a summary, "summary"
  *
@@ -185,6 +187,7 @@ typedef struct
   gboolean have_box[2];
   gdouble box[2][4];
   gint width;
+  guint brightness_changes;
 } GstRelDispSummary;
 
 /* Streaming state: touched only from the aggregator's streaming thread
@@ -249,6 +252,8 @@ static void gst_reldisp_set_property (GObject * object, guint prop_id,
     const GValue * value, GParamSpec * pspec);
 static void gst_reldisp_get_property (GObject * object, guint prop_id,
     GValue * value, GParamSpec * pspec);
+static gboolean gst_reldisp_sink_event (GstAggregator * agg,
+    GstAggregatorPad * pad, GstEvent * event);
 static gboolean gst_reldisp_start (GstAggregator * agg);
 static gboolean gst_reldisp_stop (GstAggregator * agg);
 static GstFlowReturn gst_reldisp_flush (GstAggregator * agg);
@@ -449,6 +454,7 @@ gst_reldisp_class_init (GstRelDispClass * klass)
       "Measures how near moving objects are from two uncalibrated cameras",
       "gst-reldisp developers");
 
+  agg_class->sink_event = GST_DEBUG_FUNCPTR (gst_reldisp_sink_event);
   agg_class->start = GST_DEBUG_FUNCPTR (gst_reldisp_start);
   agg_class->stop = GST_DEBUG_FUNCPTR (gst_reldisp_stop);
   agg_class->flush = GST_DEBUG_FUNCPTR (gst_reldisp_flush);
@@ -465,6 +471,25 @@ gst_reldisp_class_init (GstRelDispClass * klass)
   gst_reldisp_custom_meta_get_info ();
 }
 
+/* A camera unlinked while streaming (an application removing it) counts as
+ * ended: the aggregator would otherwise wait for it for ever.  Called from
+ * the thread that unlinks. */
+static void
+on_pad_unlinked (GstPad * pad, G_GNUC_UNUSED GstPad * peer,
+    G_GNUC_UNUSED gpointer user_data)
+{
+  GstElement *element = gst_pad_get_parent_element (pad);
+
+  if (!element)
+    return;
+  if (GST_STATE (element) >= GST_STATE_PAUSED ||
+      GST_STATE_PENDING (element) >= GST_STATE_PAUSED) {
+    GST_INFO_OBJECT (pad, "unlinked while streaming: treated as EOS");
+    gst_pad_send_event (pad, gst_event_new_eos ());
+  }
+  gst_object_unref (element);
+}
+
 static GstVideoAggregatorPad *
 add_always_pad (GstRelDisp * self, const gchar * name)
 {
@@ -473,6 +498,7 @@ add_always_pad (GstRelDisp * self, const gchar * name)
   GstPad *pad = g_object_new (GST_TYPE_VIDEO_AGGREGATOR_CONVERT_PAD,
       "name", name, "direction", GST_PAD_SINK, "template", templ, NULL);
 
+  g_signal_connect (pad, "unlinked", G_CALLBACK (on_pad_unlinked), NULL);
   gst_element_add_pad (GST_ELEMENT (self), pad);
   return GST_VIDEO_AGGREGATOR_PAD (pad);
 }
@@ -663,6 +689,36 @@ reset_stream_state (GstRelDispState * state)
     state->last_pts[c] = GST_CLOCK_TIME_NONE;
   }
   reset_summary (&state->summary);
+}
+
+/* Both cameras are needed: with one pad unlinked the aggregator would wait
+ * for it for ever.  Checked when the first camera's stream starts (not at a
+ * state change: applications and test harnesses link pads after that). */
+static gboolean
+gst_reldisp_sink_event (GstAggregator * agg, GstAggregatorPad * pad,
+    GstEvent * event)
+{
+  GstRelDisp *self = GST_RELDISP (agg);
+
+  if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
+    gint c;
+
+    for (c = 0; c < 2; c++) {
+      GstPad *other = GST_PAD (self->pads[c]);
+
+      if (!gst_pad_is_linked (other)) {
+        GST_ELEMENT_ERROR (self, CORE, PAD,
+            ("The %s pad of reldisp is not linked: reldisp needs two "
+                "cameras, one on sink_left and one on sink_right.",
+                GST_PAD_NAME (other)),
+            ("sink_event: stream-start on %s while %s has no peer",
+                GST_PAD_NAME (pad), GST_PAD_NAME (other)));
+        gst_event_unref (event);
+        return FALSE;
+      }
+    }
+  }
+  return GST_AGGREGATOR_CLASS (parent_class)->sink_event (agg, pad, event);
 }
 
 static gboolean
@@ -1029,7 +1085,8 @@ structure_of_result (const ReldispResult * result, const FrameTimes * times,
       "left-motion", G_TYPE_BOOLEAN, left->motion != 0,
       "right-motion", G_TYPE_BOOLEAN, right->motion != 0,
       "state", G_TYPE_STRING, reldisp_frame_state_to_string (result->state),
-      NULL);
+      "brightness-change", G_TYPE_BOOLEAN, left->brightness_change ||
+      right->brightness_change, NULL);
   if (has_distance)
     gst_structure_set (s, "distance", G_TYPE_DOUBLE,
         valid ? distance : INFINITY, NULL);
@@ -1056,6 +1113,9 @@ accumulate_summary (GstRelDispSummary * sum, const ReldispResult * result,
     sum->end_pts = times->timestamp +
         (GST_CLOCK_TIME_IS_VALID (times->duration) ? times->duration : 0);
   sum->width = result->width;
+  if (result->cameras[0].brightness_change ||
+      result->cameras[1].brightness_change)
+    sum->brightness_changes++;
   for (c = 0; c < 2; c++) {
     const ReldispCameraMotion *m = &result->cameras[c];
 
@@ -1122,6 +1182,7 @@ structure_of_summary (const GstRelDispSummary * sum,
       "left-motion", G_TYPE_BOOLEAN, sum->have_box[0],
       "right-motion", G_TYPE_BOOLEAN, sum->have_box[1],
       "state", G_TYPE_STRING, "summary",
+      "brightness-change", G_TYPE_BOOLEAN, sum->brightness_changes > 0,
       "frames", G_TYPE_UINT, sum->frames,
       "valid-frames", G_TYPE_UINT, sum->valid_frames, NULL);
   if (has_distance)
@@ -1180,6 +1241,9 @@ attach_metas (GstBuffer * outbuf, const ReldispResult * result,
   gint c;
 
   if (meta) {
+    meta->brightness_change =
+        result->cameras[RELDISP_CAMERA_LEFT].brightness_change ||
+        result->cameras[RELDISP_CAMERA_RIGHT].brightness_change;
     meta->camera_width = result->width;
     meta->camera_height = result->height;
     meta->has_distance = has_distance;
@@ -1294,6 +1358,8 @@ annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
     g_snprintf (label, sizeof (label), "%s waiting for both cameras", name);
   } else if (result->state != RELDISP_FRAME_ANALYSED) {
     g_snprintf (label, sizeof (label), "%s starting", name);
+  } else if (m->brightness_change) {
+    g_snprintf (label, sizeof (label), "%s brightness changed", name);
   } else if (!m->motion) {
     g_snprintf (label, sizeof (label), "%s no motion", name);
   } else {

@@ -59,6 +59,8 @@ typedef struct _GstRelDispMeta GstRelDispMeta;
  *   the view is in the output picture); rescaled when the buffer is scaled.
  *   All -1 when the left view is not in the picture.
  * @right_frame_box: the same for the right camera
+ * @brightness_change: a camera's whole picture changed brightness
+ *   (auto-exposure, flicker); nothing is measured on such a frame
  *
  * Values are those of the reldisp element message for the same frame.
  */
@@ -86,6 +88,8 @@ struct _GstRelDispMeta
 
   gdouble left_frame_box[4];
   gdouble right_frame_box[4];
+
+  gboolean brightness_change;
 
   /*< private >*/
   gpointer _gst_reserved[GST_PADDING_LARGE];
