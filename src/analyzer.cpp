@@ -175,8 +175,10 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
   a->last_error.clear();
 
   if (!left || !right) {
-    for (int c = 0; c < 2; c++)
-      clear_mask(masks[c], mask_strides[c], width, height);
+    // The masks' size is known only from a frame given now.
+    if (any)
+      for (int c = 0; c < 2; c++)
+        clear_mask(masks[c], mask_strides[c], width, height);
     return RELDISP_OK;
   }
 

@@ -326,10 +326,19 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   const bool columns =
       profile_extremities(column_count, column_mass, w, settings.min_pixels,
                           search_radius, first_column, last_column, x0, x1);
+  if (!columns) return;
+  // Motion only a column or two wide (a slow edge moving less than a pixel)
+  // puts fewer than min_pixels in any row: a row then needs a moving pixel
+  // in as many columns as move.
+  int moving_columns = 0;
+  for (int x = 0; x < w; x++)
+    moving_columns += column_count[x] >= settings.min_pixels;
+  const int row_minimum = std::max(1, std::min(settings.min_pixels,
+                                               moving_columns));
   const bool rows = profile_extremities(row_count_.data(), row_mass_.data(), h,
-                                        settings.min_pixels, search_radius,
-                                        first_row, last_row, y0, y1);
-  if (!columns || !rows) return;
+                                        row_minimum, search_radius, first_row,
+                                        last_row, y0, y1);
+  if (!rows) return;
 
   const int margin = settings.border_margin;
   out.motion = 1;

@@ -199,7 +199,8 @@ RELDISP_CORE_API ReldispStatus reldisp_analyzer_process (ReldispAnalyzer *
 
 /* As reldisp_analyzer_process(), and also writes each camera's motion mask
  * (255 moving, 0 still) into the given planes of the same size (either may
- * be NULL).  Masks are all 0 when nothing was differenced. */
+ * be NULL).  Masks are all 0 when nothing was differenced, and untouched
+ * when neither camera had a frame (their size is not known then). */
 RELDISP_CORE_API ReldispStatus reldisp_analyzer_process_with_masks
     (ReldispAnalyzer * analyzer, const ReldispPlane * left,
     const ReldispPlane * right, int64_t timestamp_ns, uint8_t * left_mask,

@@ -778,6 +778,30 @@ get_input_sizes (GstRelDisp * self, gint widths[2], gint heights[2])
   return known;
 }
 
+/* The sizes of the caps the two pads last received (what upstream will send
+ * from now on); FALSE when either has none yet. */
+static gboolean
+get_negotiated_sizes (GstRelDisp * self, gint widths[2], gint heights[2])
+{
+  gboolean known = TRUE;
+  gint c;
+
+  for (c = 0; c < 2; c++) {
+    GstCaps *caps = gst_pad_get_current_caps (GST_PAD (self->pads[c]));
+    GstVideoInfo info;
+
+    widths[c] = heights[c] = 0;
+    if (caps && gst_video_info_from_caps (&info, caps)) {
+      widths[c] = GST_VIDEO_INFO_WIDTH (&info);
+      heights[c] = GST_VIDEO_INFO_HEIGHT (&info);
+    }
+    known = known && widths[c] > 0;
+    if (caps)
+      gst_caps_unref (caps);
+  }
+  return known;
+}
+
 static void
 post_size_mismatch (GstRelDisp * self, const gchar * where, gint widths[2],
     gint heights[2])
@@ -797,7 +821,9 @@ gst_reldisp_update_caps (GstVideoAggregator * vagg, GstCaps * caps)
   GstRelDisp *self = GST_RELDISP (vagg);
   gint widths[2], heights[2];
 
-  if (get_input_sizes (self, widths, heights) &&
+  /* Judged on the negotiated caps, not on the buffers in use: when both
+   * cameras change size, one pad's new buffer arrives before the other's. */
+  if (get_negotiated_sizes (self, widths, heights) &&
       (widths[0] != widths[1] || heights[0] != heights[1])) {
     post_size_mismatch (self, "update_caps", widths, heights);
     return NULL;
@@ -1409,6 +1435,8 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
   gint widths[2], heights[2];
   gint width = 0, height = 0, c;
   gboolean has_distance;
+  gboolean sizes_in_transition = FALSE;
+  gint negotiated_widths[2] = { 0, 0 }, negotiated_heights[2] = { 0, 0 };
   GstFlowReturn ret = GST_FLOW_OK;
 
   if (!state->analyzer)
@@ -1433,8 +1461,16 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
 
   if (get_input_sizes (self, widths, heights) &&
       (widths[0] != widths[1] || heights[0] != heights[1])) {
-    post_size_mismatch (self, "aggregate_frames", widths, heights);
-    return GST_FLOW_NOT_NEGOTIATED;
+    if (get_negotiated_sizes (self, negotiated_widths, negotiated_heights) &&
+        (negotiated_widths[0] != negotiated_widths[1] ||
+            negotiated_heights[0] != negotiated_heights[1])) {
+      post_size_mismatch (self, "aggregate_frames", negotiated_widths,
+          negotiated_heights);
+      return GST_FLOW_NOT_NEGOTIATED;
+    }
+    /* Both changed size; one camera's frame at the new size is not here
+     * yet.  Nothing is compared across sizes: this frame is stale. */
+    sizes_in_transition = TRUE;
   }
 
   segment = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
@@ -1455,6 +1491,13 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
       views[c] = prepared;
     if (!buffer || gst_buffer_get_size (buffer) == 0)
       continue;
+    if (sizes_in_transition) {
+      /* The camera still at the old size is shown as missing. */
+      if (widths[c] != negotiated_widths[c] ||
+          heights[c] != negotiated_heights[c])
+        views[c] = NULL;
+      continue;
+    }
     /* A repeat of the buffer analysed last time is not new. */
     if (buffer == state->last_buffer[c] &&
         GST_BUFFER_PTS (buffer) == state->last_pts[c])
@@ -1484,7 +1527,10 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
     width = planes[c].width;
     height = planes[c].height;
   }
-  if (width == 0) {
+  if (sizes_in_transition) {
+    width = negotiated_widths[0];
+    height = negotiated_heights[0];
+  } else if (width == 0) {
     width = widths[0] > 0 ? widths[0] : widths[1];
     height = heights[0] > 0 ? heights[0] : heights[1];
   }
@@ -1517,6 +1563,16 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
     ret = GST_FLOW_ERROR;
     goto done;
   }
+  GST_LOG_OBJECT (self, "output %" GST_TIME_FORMAT ": left %s, right %s, "
+      "%s, %s; motion %d/%d, boxes %.2f-%.2f x %.2f-%.2f / %.2f-%.2f x "
+      "%.2f-%.2f", GST_TIME_ARGS (times.timestamp),
+      fresh[0] ? "new" : "repeat", fresh[1] ? "new" : "repeat",
+      reldisp_frame_state_to_string (result.state),
+      result.n_objects && result.objects[0].valid ? "valid" : "not valid",
+      result.cameras[0].motion, result.cameras[1].motion,
+      result.cameras[0].x0, result.cameras[0].x1, result.cameras[0].y0,
+      result.cameras[0].y1, result.cameras[1].x0, result.cameras[1].x1,
+      result.cameras[1].y0, result.cameras[1].y1);
   /* Frames the core took are the reference now; a stale stereo frame takes
    * neither. */
   if (result.state != RELDISP_FRAME_STALE) {
@@ -1526,9 +1582,15 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
           GST_CLOCK_TIME_NONE;
     }
   }
-  if (result.width == 0) {
+  if (result.width != width || result.height != height) {
+    /* Neither camera had a frame: the core kept its own idea of the size. */
     result.width = width;
     result.height = height;
+  }
+  if (settings.output == GST_RELDISP_OUTPUT_MOTION && !fresh[0] && !fresh[1]
+      && width > 0) {
+    memset (state->mask[0], 0, (gsize) width * height);
+    memset (state->mask[1], 0, (gsize) width * height);
   }
 
   /* Compose the picture. */

@@ -47,3 +47,26 @@ foreach case : [
     depends : [reldisp_plugin],
   )
 endforeach
+
+robustness_check = executable('reldisp-robustness-check',
+  files('elements/reldisp-robustness.c'),
+  c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
+  dependencies : [gst_check_dep, gst_video_dep, reldisp_meta_dep, libm_dep],
+)
+foreach case : [
+    'test_30_against_25_fps', 'test_30_against_29_97_fps',
+    'test_randomly_dropped_frames', 'test_size_change_mid_stream',
+    'test_out_of_range_properties', 'test_live_camera_stalls',
+    'test_unlinked_pad_is_an_error', 'test_camera_removed_while_playing',
+    'test_state_cycles', 'test_brightness_step',
+  ]
+  env = environment(gst_test_env_vars)
+  env.set('GST_CHECKS', case)
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'robustness-' + case + '.registry')
+  test('elements/reldisp-robustness/' + case, robustness_check,
+    env : env,
+    timeout : 180,
+    suite : 'elements',
+    depends : [reldisp_plugin],
+  )
+endforeach
