@@ -115,7 +115,6 @@ ReldispStatus reldisp_canvas_validate(const ReldispCanvas *canvas,
   } else {
     for (int p = 0; p < canvas->n_planes && !why; p++) {
       const ReldispCanvasPlane &plane = canvas->planes[p];
-      const int cols = -((-canvas->width) >> plane.shift_x);
       if (!plane.data)
         why = "canvas plane data is NULL";
       else if (plane.sample_size < 1 || plane.sample_size > 4)
@@ -123,7 +122,8 @@ ReldispStatus reldisp_canvas_validate(const ReldispCanvas *canvas,
       else if (plane.shift_x < 0 || plane.shift_x > 2 || plane.shift_y < 0 ||
                plane.shift_y > 2)
         why = "canvas subsampling shift must be 0 to 2";
-      else if (plane.stride < cols * plane.sample_size)
+      else if (plane.stride <
+               (-((-canvas->width) >> plane.shift_x)) * plane.sample_size)
         why = "canvas plane stride is too small";
     }
   }

@@ -327,7 +327,10 @@ double gaussian(uint64_t key) {
 }
 
 const char *check_params(const ReldispSceneParams &p) {
-  if (p.scenario < RELDISP_SCENARIO_WALK || p.scenario > RELDISP_SCENARIO_TWO)
+  // Read as an int: a C caller may store any value in the enum field.
+  int scenario;
+  std::memcpy(&scenario, &p.scenario, sizeof(scenario));
+  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_TWO)
     return "unknown scenario";
   if (!(p.baseline > 0 && p.baseline <= 10)) return "baseline must be in (0, 10] m";
   if (!(p.hfov > 0 && p.hfov <= 170)) return "hfov must be in (0, 170] degrees";

@@ -4,6 +4,7 @@ test_env.set('MALLOC_CHECK_', '2')
 
 subdir('core')
 subdir('bench')
+subdir('fuzz')
 
 # Element tests are isolated: no system registry, a registry file per test,
 # only this build's plugin and GStreamer's own plugin folder (videotestsrc,
@@ -15,6 +16,9 @@ gst_test_env_vars = {
   'CK_DEFAULT_TIMEOUT' : '60',
   'GST_DEBUG' : '*:1',
 }
+# The element tests also check that nothing is leaked: with the leaks tracer
+# gst-check shuts GStreamer down after each test and fails it on a leak.
+gst_check_env_vars = gst_test_env_vars + {'GST_TRACERS' : 'leaks'}
 subdir('check')
 
 # The examples run headless, so that none of them rots.

@@ -17,7 +17,7 @@ foreach case : [
     'test_size_mismatch_is_an_error', 'test_pipeline_from_the_docs',
     'test_live_source_and_jpegenc',
   ]
-  env = environment(gst_test_env_vars)
+  env = environment(gst_check_env_vars)
   env.set('GST_CHECKS', case)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'reldisp-' + case + '.registry')
   test('elements/reldisp/' + case, reldisp_check,
@@ -37,7 +37,7 @@ foreach case : [
     'test_same_time_same_bytes', 'test_every_format_with_truth',
     'test_truth_messages_and_live',
   ]
-  env = environment(gst_test_env_vars)
+  env = environment(gst_check_env_vars)
   env.set('GST_CHECKS', case)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'testsrc-' + case + '.registry')
   test('elements/reldisptestsrc/' + case, testsrc_check,
@@ -60,7 +60,7 @@ foreach case : [
     'test_unlinked_pad_is_an_error', 'test_camera_removed_while_playing',
     'test_state_cycles', 'test_brightness_step',
   ]
-  env = environment(gst_test_env_vars)
+  env = environment(gst_check_env_vars)
   env.set('GST_CHECKS', case)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'robustness-' + case + '.registry')
   test('elements/reldisp-robustness/' + case, robustness_check,
