@@ -59,24 +59,7 @@ configure_and_build() {
 
 # Counts meson's own results from its JSON test log.
 summarise_tests() {
-  /usr/bin/python3 - "$build/meson-logs/testlog.json" <<'PY'
-import json, sys
-passed = failed = skipped = 0
-with open(sys.argv[1]) as log:
-    for line in log:
-        line = line.strip()
-        if not line:
-            continue
-        result = json.loads(line)["result"]
-        if result in ("OK", "EXPECTEDFAIL"):
-            passed += 1
-        elif result == "SKIP":
-            skipped += 1
-        else:
-            failed += 1
-tail = f", {skipped} skipped" if skipped else ""
-print(f"{passed} passed, {failed} failed{tail}")
-PY
+  /usr/bin/python3 "$here/tests/summarise-testlog.py" "$build/meson-logs/testlog.json"
 }
 
 cmd=${1:-}

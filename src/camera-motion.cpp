@@ -30,9 +30,21 @@ constexpr double kMinimumAutomaticThreshold = 4.0;
 // small fraction of the main pass.
 constexpr int kNoiseSampleTargetPixels = 1 << 14;
 
-// A median signed difference this large (grey levels) is a global change of
-// brightness, not sensor noise: the median of pure noise stays within a few
-// hundredths of a level over the sample.
+// Below this the two frames have the same brightness: no compensation, the
+// difference stays exact.
+constexpr double kNegligibleGainChange = 0.002;
+
+// Darker pixels are too coarsely quantised to measure a gain on.
+constexpr int kGainMinimumLevel = 32;
+
+// A global change of brightness larger than this (a fraction) is an
+// auto-exposure jump: compensating it is not exact (clipping, gamma), so the
+// frame is flagged and not measured.  Smaller changes (flicker, slow
+// exposure drift) are compensated.
+constexpr double kBrightnessJump = 0.04;
+
+// What compensation leaves over (the median signed difference, grey levels)
+// beyond this is a change that is not a gain either: flagged too.
 constexpr double kBrightnessChangeLevel = 1.5;
 
 double refine_low_edge(const float *mass, int first, int last, int radius) {
@@ -189,26 +201,55 @@ double histogram_median(const uint32_t *histogram, int n, int first,
 
 CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
     const ReldispPlane &frame) const {
-  // Robust estimates over a subsample of rows: the median of |difference|
-  // gives the noise, the median of the signed difference a global change of
-  // brightness.  Moving pixels are a minority and barely move either.
-  std::array<uint32_t, 256> magnitudes{};
-  std::array<uint32_t, 511> signed_levels{};
   const int64_t pixels = static_cast<int64_t>(width_) * height_;
   const int step = static_cast<int>(
       std::clamp<int64_t>(pixels / kNoiseSampleTargetPixels, 1, height_));
+
+  // The global gain between the frames (auto-exposure, flicker): the median
+  // ratio of the pixels bright enough to show it.  Moving pixels are a
+  // minority of those and barely move the median; where too few pixels are
+  // bright (a dark scene), the gain is taken as 1.
+  constexpr int kRatioBins = 1024;  // ratios 0.5 .. 1.5 in 1/1024
+  std::array<uint32_t, kRatioBins> ratios{};
+  uint32_t bright = 0, sampled = 0;
+  for (int y = 0; y < height_; y += step) {
+    const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
+    const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
+    for (int x = 0; x < width_; x++) {
+      sampled++;
+      if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
+      const int bin = ((a[x] << 10) + b[x] / 2) / b[x] - 512;
+      ratios[std::clamp(bin, 0, kRatioBins - 1)]++;
+      bright++;
+    }
+  }
+  NoiseEstimate e;
+  e.gain = 1.0;
+  if (bright >= sampled / 2) {
+    // A histogram of whole bins: level k stands for [k - 0.5, k + 0.5).
+    e.gain = 0.5 + (histogram_median(ratios.data(), kRatioBins, 0, bright,
+                                     false)) / 1024.0;
+  }
+  if (std::fabs(e.gain - 1.0) < kNegligibleGainChange) e.gain = 1.0;
+  e.gain_q8 = static_cast<uint16_t>(
+      std::clamp(std::lround(e.gain * 256.0), 1L, 4096L));
+
+  // Robust estimates on the gain-compensated difference: the median of its
+  // magnitude gives the noise, the median of its sign what compensation
+  // left over.  Moving pixels are a minority and barely move either.
+  std::array<uint32_t, 256> magnitudes{};
+  std::array<uint32_t, 511> signed_levels{};
   uint32_t samples = 0;
   for (int y = 0; y < height_; y += step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
     const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
     for (int x = 0; x < width_; x++) {
-      const int d = a[x] - b[x];
+      const int d = a[x] - kernels::scaled(b[x], e.gain_q8);
       magnitudes[std::abs(d)]++;
       signed_levels[d + 255]++;
     }
     samples += width_;
   }
-  NoiseEstimate e;
   e.sigma = histogram_median(magnitudes.data(), 256, 0, samples, true) /
             kHalfNormalMedian;
   e.shift = histogram_median(signed_levels.data(), 511, -255, samples, false);
@@ -270,7 +311,7 @@ void CameraMotion::analyse(const ReldispPlane &frame,
           frame.data + static_cast<ptrdiff_t>(next_row) * frame.stride;
       // The difference, and the current row becomes the next reference:
       // one pass, no separate copy of the frame.
-      kernels::difference_and_store(cur, ref, padded + r, w);
+      kernels::difference_and_store(cur, ref, noise.gain_q8, padded + r, w);
       std::memcpy(raw_ring_.data() + slot, padded + r, w);
       for (int i = 0; i < r; i++) {
         padded[i] = padded[r];
@@ -314,10 +355,12 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   std::memset(&out, 0, sizeof(out));
   out.threshold = threshold;
   out.noise_sigma = noise_sigma;
+  out.brightness_gain = noise.gain;
   out.brightness_shift = noise.shift;
-  // Auto-exposure or flicker moves every pixel: the whole frame "moves", so
-  // no extremity in it means anything.
-  out.brightness_change = std::fabs(noise.shift) >= kBrightnessChangeLevel;
+  // An exposure jump moves every pixel: the whole frame "moves", so no
+  // extremity in it means anything.
+  out.brightness_change = std::fabs(noise.gain - 1.0) > kBrightnessJump ||
+                          std::fabs(noise.shift) >= kBrightnessChangeLevel;
   out.moving_pixels = moving;
 
   const int search_radius = r + 2;

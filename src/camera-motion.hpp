@@ -40,8 +40,10 @@ class CameraMotion {
  private:
   void prepare_kernel(double sigma);
   struct NoiseEstimate {
-    double sigma;  // of the temporal difference, grey levels
-    double shift;  // median signed difference, grey levels
+    double gain;       // current / reference brightness
+    uint16_t gain_q8;  // the same in 1/256
+    double sigma;      // of the compensated difference, grey levels
+    double shift;      // its median signed value, grey levels
   };
   NoiseEstimate estimate_noise(const ReldispPlane &frame) const;
   double automatic_threshold(double noise_sigma, double noise_factor) const;

@@ -13,11 +13,21 @@ namespace kernels {
 
 RELDISP_CLONES
 void difference_and_store(const uint8_t *__restrict cur,
-                          uint8_t *__restrict ref, uint8_t *__restrict diff,
-                          int width) {
+                          uint8_t *__restrict ref, uint16_t gain_q8,
+                          uint8_t *__restrict diff, int width) {
+  if (gain_q8 == 256) {
+    for (int x = 0; x < width; x++) {
+      const uint8_t a = cur[x], b = ref[x];
+      diff[x] = a > b ? a - b : b - a;
+      ref[x] = a;
+    }
+    return;
+  }
   for (int x = 0; x < width; x++) {
-    const uint8_t a = cur[x], b = ref[x];
-    diff[x] = a > b ? a - b : b - a;
+    const uint8_t a = cur[x];
+    uint32_t b = (static_cast<uint32_t>(ref[x]) * gain_q8 + 128) >> 8;
+    b = b > 255 ? 255 : b;
+    diff[x] = static_cast<uint8_t>(a > b ? a - b : b - a);
     ref[x] = a;
   }
 }

@@ -17,9 +17,15 @@ constexpr int kMaxTaps = 81;
 
 namespace kernels {
 
-// diff[x] = |cur[x] - ref[x]|, then ref[x] = cur[x].
-void difference_and_store(const uint8_t *cur, uint8_t *ref, uint8_t *diff,
-                          int width);
+// A reference value brought to the current frame's brightness.
+inline int scaled(uint8_t value, uint16_t gain_q8) {
+  const int v = (value * gain_q8 + 128) >> 8;
+  return v > 255 ? 255 : v;
+}
+
+// diff[x] = |cur[x] - ref[x] * gain|, then ref[x] = cur[x].
+void difference_and_store(const uint8_t *cur, uint8_t *ref, uint16_t gain_q8,
+                          uint8_t *diff, int width);
 
 // out[x] = (sum_k weights[k] * padded[x + k] + 32) >> 6: 1/4 grey levels.
 void filter_row(const uint8_t *padded, const uint16_t *weights, int taps,

@@ -122,9 +122,12 @@ typedef struct
    * deviation of the temporal difference noise (grey levels). */
   double threshold;
   double noise_sigma;
-  /* Median signed difference of the frame (grey levels), and whether it is
-   * large enough to be a global brightness change (auto-exposure, flicker):
-   * then no pair of this frame is used. */
+  /* Global brightness: the gain from the previous frame to this one
+   * (auto-exposure, flicker), compensated before differencing; the median
+   * signed difference left after compensation (grey levels); and whether
+   * the change was too large to compensate (a gain beyond 4 %, or a shift of
+   * 1.5 levels): then no pair of this frame is used. */
+  double brightness_gain;
   double brightness_shift;
   int brightness_change;
 } ReldispCameraMotion;

@@ -62,7 +62,7 @@ test('install', sh,
   is_parallel : false,
 )
 
-foreach scenario : ['stand', 'walk', 'rotate']
+foreach scenario : ['stand', 'walk', 'rotate', 'flicker']
   env = environment(gst_test_env_vars)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'e2e-' + scenario + '.registry')
   test('e2e/' + scenario, python3,

@@ -93,6 +93,7 @@ def collect(description):
                 "distance": (s.get_value("distance")
                              if s.has_field("distance") else math.nan),
                 "vertical_offset": s.get_value("vertical-offset"),
+                "brightness_change": bool(s.get_value("brightness-change")),
                 "state": s.get_value("state"),
             }
         elif s.get_name() == "reldisptestsrc":
@@ -141,7 +142,8 @@ def summarise(rows):
 def write_csv(rows, path):
     fields = ["time_s", "valid", "disparity", "leftmost_valid",
               "leftmost_disparity", "rightmost_valid", "rightmost_disparity",
-              "distance", "vertical_offset", "state", "true_depth",
+              "distance", "vertical_offset", "brightness_change", "state",
+              "true_depth",
               "true_disparity", "true_leftmost_disparity",
               "true_rightmost_disparity"]
     with open(path, "w", newline="") as f:

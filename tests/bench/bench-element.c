@@ -18,9 +18,15 @@
 #include <gst/gst.h>
 #include <gst/app/gstappsrc.h>
 
-#define WIDTH 640
-#define HEIGHT 480
 #define N_RENDERED 16
+
+static gint WIDTH = 640;
+static gint HEIGHT = 480;
+/* Soak check: the largest growth of resident memory allowed after warm-up
+ * (the second sample); 0 = report only. */
+static glong max_growth_kib = 0;
+static glong rss_after_warm_up = -1;
+static glong rss_peak = -1;
 
 typedef struct
 {
@@ -149,8 +155,13 @@ run (const gchar * description, Footage * footage, guint64 frames,
     while (!(msg = gst_bus_timed_pop_filtered (bus, 200 * GST_MSECOND,
                 GST_MESSAGE_EOS | GST_MESSAGE_ERROR))) {
       if (feeders[0].pushed >= next) {
-        g_print ("| %" G_GUINT64_FORMAT " | %ld |\n", feeders[0].pushed,
-            rss_kib ());
+        glong rss = rss_kib ();
+
+        g_print ("| %" G_GUINT64_FORMAT " | %ld |\n", feeders[0].pushed, rss);
+        if (next == rss_every)
+          rss_after_warm_up = rss;
+        if (next >= rss_every)
+          rss_peak = MAX (rss_peak, rss);
         next += rss_every;
       }
     }
@@ -167,8 +178,12 @@ run (const gchar * description, Footage * footage, guint64 frames,
     exit (1);
   }
   gst_message_unref (msg);
-  if (rss_every)
-    g_print ("| %" G_GUINT64_FORMAT " (end) | %ld |\n", frames, rss_kib ());
+  if (rss_every) {
+    glong rss = rss_kib ();
+
+    g_print ("| %" G_GUINT64_FORMAT " (end) | %ld |\n", frames, rss);
+    rss_peak = MAX (rss_peak, rss);
+  }
   gst_element_set_state (pipeline, GST_STATE_NULL);
   gst_object_unref (bus);
   gst_object_unref (pipeline);
@@ -187,6 +202,7 @@ main (int argc, char **argv)
 {
   guint64 frames = 600, soak = 100000;
   gint reps = 5, i, p, n_pipelines;
+  gboolean soak_only;
   Footage i420 = { {{0}}, NULL }, rgb = { {{0}}, NULL };
   const gchar *names[4];
   gchar *descriptions[4];
@@ -200,7 +216,12 @@ main (int argc, char **argv)
       reps = CLAMP (atoi (argv[i + 1]), 1, 32);
     else if (!strcmp (argv[i], "--soak-frames"))
       soak = g_ascii_strtoull (argv[i + 1], NULL, 10);
+    else if (!strcmp (argv[i], "--size"))
+      sscanf (argv[i + 1], "%dx%d", &WIDTH, &HEIGHT);
+    else if (!strcmp (argv[i], "--max-growth-kib"))
+      max_growth_kib = atol (argv[i + 1]);
   }
+  soak_only = max_growth_kib > 0;
   gst_init (&argc, &argv);
   render_footage (&i420, "I420");
 
@@ -233,6 +254,17 @@ main (int argc, char **argv)
         "not measured\n");
   }
 
+  if (soak_only) {
+    /* The soak as a test: a bounded growth of resident memory. */
+    g_print ("resident memory of reldisp over %" G_GUINT64_FORMAT
+        " frames at %dx%d\n| frames | VmRSS (KiB) |\n| --- | --- |\n", soak,
+        WIDTH, HEIGHT);
+    run (descriptions[0], &i420, soak, soak / 10);
+    g_print ("growth after warm-up: %ld KiB (allowed %ld)\n",
+        rss_peak - rss_after_warm_up, max_growth_kib);
+    return rss_after_warm_up > 0 &&
+        rss_peak - rss_after_warm_up <= max_growth_kib ? 0 : 1;
+  }
   for (i = 0; i < reps; i++)
     for (p = 0; p < n_pipelines; p++)
       times[p][i] = run (descriptions[p], inputs[p], frames, 0);

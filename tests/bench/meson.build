@@ -14,3 +14,13 @@ benchmark('element', bench_element,
   env : {'GST_PLUGIN_PATH' : plugin_build_dir},
   timeout : 1800,
 )
+
+# The soak as a test: 100 000 frames, resident memory flat after warm-up.
+test('soak/100000-frames', bench_element,
+  args : ['--size', '160x120', '--soak-frames', '100000',
+    '--max-growth-kib', '1024'],
+  env : {'GST_PLUGIN_PATH' : plugin_build_dir},
+  timeout : 600,
+  suite : 'soak',
+  is_parallel : false,
+)

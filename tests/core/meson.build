@@ -10,6 +10,7 @@ foreach case : [
     'edges-at-known-positions', 'against-reference', 'shifted-textures',
     'static-noise', 'border', 'vertical-offset', 'distance', 'stale-camera',
     'masks', 'independent-instances', 'no-motion', 'min-pixels',
+    'static-noise-10000', 'top-bottom-borders',
   ]
   test('core/' + case, core_test,
     args : ['--tap', '-p', '/core/' + case],

@@ -664,6 +664,83 @@ void test_no_motion_no_object() {
   g_assert_cmpfloat(r.cameras[0].threshold, >=, 1.0);
 }
 
+// Gaussian noise from a fast generator: the long static-scene run needs
+// hundreds of millions of samples.
+void add_fast_noise(Image &image, double sigma, uint64_t &state) {
+  for (int y = 0; y < image.height; y++) {
+    uint8_t *row = image.row(y);
+    for (int x = 0; x < image.width; x += 2) {
+      auto next = [&] {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        return ((state >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+      };
+      const double r = std::sqrt(-2.0 * std::log(next())) * sigma;
+      const double a = 2 * M_PI * next();
+      const double n[2] = {r * std::cos(a), r * std::sin(a)};
+      for (int k = 0; k < 2 && x + k < image.width; k++)
+        row[x + k] = static_cast<uint8_t>(
+            std::clamp(std::lround(row[x + k] + n[k]), 0L, 255L));
+    }
+  }
+}
+
+// A static scene with sensor noise up to sigma 4: at most one valid report
+// in 10 000 stereo frames.
+void test_static_noise_10000_frames() {
+  const int width = 128, height = 96;
+  Texture wall(13, 120, 50, 8);
+  Image clean(width, height);
+  synthetic::render(clean, &wall, 0, {0, 0, 0, 0}, nullptr, 0);
+  uint64_t state = 0x1234567ULL;
+  for (double sigma : {2.0, 4.0}) {
+    Analyzer a;
+    Image left(width, height), right(width, height);
+    int valid = 0;
+    for (int frame = 0; frame <= 10000; frame++) {
+      left = clean;
+      right = clean;
+      add_fast_noise(left, sigma, state);
+      add_fast_noise(right, sigma, state);
+      const ReldispResult r = a.process(left, right, frame * kFrameNs);
+      for (uint32_t i = 0; i < r.n_objects; i++) valid += r.objects[i].valid;
+    }
+    if (g_test_verbose())
+      g_printerr("noise sigma %.0f: %d valid in 10000 frames\n", sigma, valid);
+    g_assert_cmpint(valid, <=, 1);
+  }
+}
+
+// Motion cut by the top or bottom border: the horizontal pairs stay valid
+// (the object's left and right edges are in view), the cut edge is flagged
+// and left out of the vertical offset.
+void test_top_and_bottom_borders() {
+  const int width = 200, height = 150;
+  Texture object(5, 170, 40, 6);
+  for (bool top : {true, false}) {
+    Analyzer a;
+    Image left(width, height), right(width, height);
+    for (int frame = 0; frame < 2; frame++) {
+      const double x = 60 + 5 * frame;
+      const double y0 = top ? 0 : 70, y1 = top ? 80 : height;
+      synthetic::render(left, nullptr, 90, {x + 12, y0, x + 72, y1}, &object,
+                        0);
+      synthetic::render(right, nullptr, 90, {x, y0, x + 60, y1}, &object, 0);
+      const ReldispResult r = a.process(left, right, frame * kFrameNs);
+      if (frame == 0) continue;
+      const ReldispObject &o = r.objects[0];
+      g_assert_cmpuint(r.n_objects, ==, 1);
+      g_assert_cmpint(o.left.top_at_border, ==, top);
+      g_assert_cmpint(o.left.bottom_at_border, ==, !top);
+      g_assert_cmpint(o.right.top_at_border, ==, top);
+      g_assert_true(o.leftmost_valid && o.rightmost_valid);
+      g_assert_cmpfloat_with_epsilon(o.disparity, 12.0, 0.25);
+      g_assert_cmpfloat_with_epsilon(o.vertical_offset, 0.0, 0.25);
+    }
+  }
+}
+
 // One noise pixel, or a speck smaller than min_pixels per column, does not
 // move an extremity.
 void test_min_pixels_rejects_specks() {
@@ -702,5 +779,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/core/independent-instances", test_independent_instances);
   g_test_add_func("/core/no-motion", test_no_motion_no_object);
   g_test_add_func("/core/min-pixels", test_min_pixels_rejects_specks);
+  g_test_add_func("/core/static-noise-10000", test_static_noise_10000_frames);
+  g_test_add_func("/core/top-bottom-borders", test_top_and_bottom_borders);
   return g_test_run();
 }
