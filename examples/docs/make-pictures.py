@@ -105,6 +105,13 @@ def main():
           "output=left min-pixels=1 threshold=9")
     frame("tuning-min-pixels-8.png", 16, "noise=4",
           "output=left min-pixels=8 threshold=9")
+    frame("tuning-vertical-12.png", 31,
+          "vertical-shift=20 scenario=stand distance=2", "output=left")
+    frame("tuning-vertical-30.png", 31,
+          "vertical-shift=20 scenario=stand distance=2",
+          "output=left vertical-tolerance=30")
+    frame("tuning-border.png", 12, "scenario=stand distance=0.75",
+          "output=side-by-side", scale_width=640)
     frame("tuning-convergence-uncorrected.png", 31,
           "convergence=1.5 scenario=stand distance=2", "output=left")
     frame("tuning-convergence-corrected.png", 31,
