@@ -93,14 +93,12 @@ def main():
     frame("two-figures.png", 31, src="scenario=two")
     # Tuning, before and after (the motion output shows what counts).
     noisy = "noise=5"
-    frame("tuning-threshold-low.png", 16, noisy, "output=motion threshold=4",
-          scale_width=640)
-    frame("tuning-threshold-auto.png", 16, noisy, "output=motion",
-          scale_width=640)
+    frame("tuning-threshold-low.png", 16, noisy, "output=motion threshold=4", width=320, height=240)
+    frame("tuning-threshold-auto.png", 16, noisy, "output=motion", width=320, height=240)
     frame("tuning-blur-0.png", 16, noisy,
-          "output=motion blur-sigma=0 threshold=14", scale_width=640)
+          "output=motion blur-sigma=0 threshold=14", width=320, height=240)
     frame("tuning-blur-1.5.png", 16, noisy,
-          "output=motion blur-sigma=1.5 threshold=14", scale_width=640)
+          "output=motion blur-sigma=1.5 threshold=14", width=320, height=240)
     frame("tuning-min-pixels-1.png", 16, "noise=4",
           "output=left min-pixels=1 threshold=9")
     frame("tuning-min-pixels-8.png", 16, "noise=4",
@@ -111,7 +109,7 @@ def main():
           "vertical-shift=20 scenario=stand distance=2",
           "output=left vertical-tolerance=30")
     frame("tuning-border.png", 12, "scenario=stand distance=0.75",
-          "output=side-by-side", scale_width=640)
+          "output=right")
     frame("tuning-convergence-uncorrected.png", 31,
           "convergence=1.5 scenario=stand distance=2", "output=left")
     frame("tuning-convergence-corrected.png", 31,
