@@ -51,7 +51,11 @@
  * - `vertical-offset` (gdouble): left minus right top/bottom extremities
  * - `left-motion`, `right-motion` (gboolean): each camera saw motion
  * - `brightness-change` (gboolean): a camera's whole picture changed
- *   brightness (auto-exposure, flicker): nothing is measured on that frame
+ *   brightness by more than 4 % (auto-exposure): nothing is measured on
+ *   that frame
+ * - `left-brightness-gain`, `right-brightness-gain` (gdouble): each
+ *   camera's brightness against its previous frame (1 = unchanged; 0 when
+ *   nothing was differenced), compensated before differencing
  * - `state` (string): "analysed", "first", "stale", "reset-size",
  *   "reset-time" or, for a summary, "summary"
  *
@@ -1112,7 +1116,9 @@ structure_of_result (const ReldispResult * result, const FrameTimes * times,
       "right-motion", G_TYPE_BOOLEAN, right->motion != 0,
       "state", G_TYPE_STRING, reldisp_frame_state_to_string (result->state),
       "brightness-change", G_TYPE_BOOLEAN, left->brightness_change ||
-      right->brightness_change, NULL);
+      right->brightness_change,
+      "left-brightness-gain", G_TYPE_DOUBLE, left->brightness_gain,
+      "right-brightness-gain", G_TYPE_DOUBLE, right->brightness_gain, NULL);
   if (has_distance)
     gst_structure_set (s, "distance", G_TYPE_DOUBLE,
         valid ? distance : INFINITY, NULL);

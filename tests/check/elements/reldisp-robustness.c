@@ -498,6 +498,8 @@ GST_START_TEST (test_brightness_step)
       /* Up at 3, back down at 4. */
       fail_unless (get_boolean (msg, "brightness-change"));
       fail_if (get_boolean (msg, "valid"));
+      assert_close (get_double (msg, "left-brightness-gain"),
+          i == 3 ? 1.15 : 1 / 1.15, 0.02);
       fail_unless (gst_buffer_get_reldisp_meta (out)->brightness_change);
     } else if (i > 0) {
       fail_if (get_boolean (msg, "brightness-change"));
