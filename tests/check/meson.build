@@ -1,13 +1,9 @@
 gst_check_dep = dependency('gstreamer-check-1.0', version : gst_req)
 
-reldisp_check = executable('reldisp-check',
-  files('elements/reldisp.c'),
-  # GST_END_TEST; is gst-check's convention, an extra ';' to -Wpedantic.
-  c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
-  dependencies : [gst_check_dep, gst_video_dep, reldisp_meta_dep, libm_dep],
-)
-
-foreach case : [
+# One executable per element test file, one meson test per case (run alone
+# through GST_CHECKS, in an isolated registry, with the leaks tracer).
+check_suites = {
+  'reldisp' : ['elements/reldisp.c', [
     'test_measures_known_motion', 'test_metric_distance',
     'test_every_input_format', 'test_mixed_input_formats', 'test_output_modes',
     'test_annotation_every_output_format', 'test_repeated_buffers',
@@ -16,57 +12,36 @@ foreach case : [
     'test_live_with_test_clock', 'test_meta_survives_transforms',
     'test_size_mismatch_is_an_error', 'test_pipeline_from_the_docs',
     'test_live_source_and_jpegenc',
-  ]
-  env = environment(gst_check_env_vars)
-  env.set('GST_CHECKS', case)
-  env.set('GST_REGISTRY', meson.current_build_dir() / 'reldisp-' + case + '.registry')
-  test('elements/reldisp/' + case, reldisp_check,
-    env : env,
-    timeout : 120,
-    suite : 'elements',
-    depends : [reldisp_plugin],
-  )
-endforeach
-
-testsrc_check = executable('reldisptestsrc-check',
-  files('elements/reldisptestsrc.c'),
-  c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
-  dependencies : [gst_check_dep, gst_video_dep, libm_dep],
-)
-foreach case : [
+  ]],
+  'reldisptestsrc' : ['elements/reldisptestsrc.c', [
     'test_same_time_same_bytes', 'test_every_format_with_truth',
     'test_truth_messages_and_live',
-  ]
-  env = environment(gst_check_env_vars)
-  env.set('GST_CHECKS', case)
-  env.set('GST_REGISTRY', meson.current_build_dir() / 'testsrc-' + case + '.registry')
-  test('elements/reldisptestsrc/' + case, testsrc_check,
-    env : env,
-    timeout : 120,
-    suite : 'elements',
-    depends : [reldisp_plugin],
-  )
-endforeach
-
-robustness_check = executable('reldisp-robustness-check',
-  files('elements/reldisp-robustness.c'),
-  c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
-  dependencies : [gst_check_dep, gst_video_dep, reldisp_meta_dep, libm_dep],
-)
-foreach case : [
+  ]],
+  'reldisp-robustness' : ['elements/reldisp-robustness.c', [
     'test_30_against_25_fps', 'test_30_against_29_97_fps',
     'test_randomly_dropped_frames', 'test_size_change_mid_stream',
     'test_out_of_range_properties', 'test_live_camera_stalls',
     'test_unlinked_pad_is_an_error', 'test_camera_removed_while_playing',
     'test_state_cycles', 'test_brightness_step',
-  ]
-  env = environment(gst_check_env_vars)
-  env.set('GST_CHECKS', case)
-  env.set('GST_REGISTRY', meson.current_build_dir() / 'robustness-' + case + '.registry')
-  test('elements/reldisp-robustness/' + case, robustness_check,
-    env : env,
-    timeout : 180,
-    suite : 'elements',
-    depends : [reldisp_plugin],
+  ]],
+}
+
+foreach name, spec : check_suites
+  exe = executable(name + '-check',
+    files(spec[0]),
+    # GST_END_TEST; is gst-check's convention, an extra ';' to -Wpedantic.
+    c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
+    dependencies : [gst_check_dep, gst_video_dep, reldisp_meta_dep, libm_dep],
   )
+  foreach case : spec[1]
+    env = environment(gst_check_env_vars)
+    env.set('GST_CHECKS', case)
+    env.set('GST_REGISTRY', meson.current_build_dir() / name + '-' + case + '.registry')
+    test('elements/' + name + '/' + case, exe,
+      env : env,
+      timeout : 180,
+      suite : 'elements',
+      depends : [reldisp_plugin],
+    )
+  endforeach
 endforeach

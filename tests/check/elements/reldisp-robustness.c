@@ -26,6 +26,27 @@ frame_at (gint camera, GstClockTime pts, GstClockTime duration,
   return buf;
 }
 
+/* EOS on both pads; waits for the output's EOS and drops the buffers that
+ * came before it (their messages stay on the bus). */
+static void
+end_both_and_drain (Stereo * st)
+{
+  GstBuffer *out;
+
+  gst_harness_push_event (st->left, gst_event_new_eos ());
+  gst_harness_push_event (st->right, gst_event_new_eos ());
+  for (;;) {
+    GstEvent *event = gst_harness_pull_event (st->left);
+    gboolean eos = GST_EVENT_TYPE (event) == GST_EVENT_EOS;
+
+    gst_event_unref (event);
+    if (eos)
+      break;
+  }
+  while ((out = gst_harness_try_pull (st->left)))
+    gst_buffer_unref (out);
+}
+
 typedef struct
 {
   gint valid;
@@ -115,19 +136,7 @@ run_rates (gint fps_left_n, gint fps_left_d, gint fps_right_n,
       gst_structure_free (msg);
     }
   }
-  gst_harness_push_event (st.left, gst_event_new_eos ());
-  gst_harness_push_event (st.right, gst_event_new_eos ());
-  /* Wait for the output EOS, then take what is left. */
-  for (;;) {
-    GstEvent *event = gst_harness_pull_event (st.left);
-    gboolean eos = GST_EVENT_TYPE (event) == GST_EVENT_EOS;
-
-    gst_event_unref (event);
-    if (eos)
-      break;
-  }
-  while ((out = gst_harness_try_pull (st.left)))
-    gst_buffer_unref (out);
+  end_both_and_drain (&st);
   while ((msg = pop_reldisp_message (st.bus))) {
     count_message (&counts, msg);
     gst_structure_free (msg);
@@ -200,7 +209,6 @@ GST_START_TEST (test_size_change_mid_stream)
 {
   Stereo st = stereo_new (FALSE);
   GstStructure *msg;
-  GstBuffer *out;
   GstVideoInfo info;
   GstCaps *caps;
   gint i;
@@ -221,18 +229,7 @@ GST_START_TEST (test_size_change_mid_stream)
                 GST_VIDEO_FORMAT_GRAY8, 176, 144, T (i), DUR (i, 1))),
         GST_FLOW_OK);
   }
-  gst_harness_push_event (st.left, gst_event_new_eos ());
-  gst_harness_push_event (st.right, gst_event_new_eos ());
-  for (;;) {
-    GstEvent *event = gst_harness_pull_event (st.left);
-    gboolean eos = GST_EVENT_TYPE (event) == GST_EVENT_EOS;
-
-    gst_event_unref (event);
-    if (eos)
-      break;
-  }
-  while ((out = gst_harness_try_pull (st.left)))
-    gst_buffer_unref (out);
+  end_both_and_drain (&st);
   caps = gst_pad_get_current_caps (st.left->sinkpad);
   fail_unless (gst_video_info_from_caps (&info, caps));
   fail_unless_equals_int (GST_VIDEO_INFO_WIDTH (&info), 2 * 176);
