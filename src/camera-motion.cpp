@@ -28,7 +28,7 @@ constexpr double kMinimumAutomaticThreshold = 4.0;
 
 // Enough rows for a stable median at any frame size, few enough to cost a
 // small fraction of the main pass.
-constexpr int kNoiseSampleTargetPixels = 1 << 14;
+constexpr int kNoiseSampleTargetPixels = 1 << 13;
 
 // Below this the two frames have the same brightness: no compensation, the
 // difference stays exact.
@@ -210,15 +210,23 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
   // minority of those and barely move the median; where too few pixels are
   // bright (a dark scene), the gain is taken as 1.
   constexpr int kRatioBins = 1024;  // ratios 0.5 .. 1.5 in 1/1024
+  // 2^26 / level: the ratio by a multiplication instead of a division.
+  static const std::array<uint32_t, 256> kReciprocal = [] {
+    std::array<uint32_t, 256> r{};
+    for (int v = 1; v < 256; v++) r[v] = ((1u << 26) + v / 2) / v;
+    return r;
+  }();
   std::array<uint32_t, kRatioBins> ratios{};
   uint32_t bright = 0, sampled = 0;
-  for (int y = 0; y < height_; y += step) {
+  for (int y = 0; y < height_; y += 2 * step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
     const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
     for (int x = 0; x < width_; x++) {
       sampled++;
       if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
-      const int bin = ((a[x] << 10) + b[x] / 2) / b[x] - 512;
+      const int bin =
+          static_cast<int>((a[x] * kReciprocal[b[x]] + (1u << 15)) >> 16) -
+          512;
       ratios[std::clamp(bin, 0, kRatioBins - 1)]++;
       bright++;
     }
@@ -237,19 +245,23 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
   // Robust estimates on the gain-compensated difference: the median of its
   // magnitude gives the noise, the median of its sign what compensation
   // left over.  Moving pixels are a minority and barely move either.
-  std::array<uint32_t, 256> magnitudes{};
   std::array<uint32_t, 511> signed_levels{};
   uint32_t samples = 0;
   for (int y = 0; y < height_; y += step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
     const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
-    for (int x = 0; x < width_; x++) {
-      const int d = a[x] - kernels::scaled(b[x], e.gain_q8);
-      magnitudes[std::abs(d)]++;
-      signed_levels[d + 255]++;
+    if (e.gain_q8 == 256) {
+      for (int x = 0; x < width_; x++) signed_levels[a[x] - b[x] + 255]++;
+    } else {
+      for (int x = 0; x < width_; x++)
+        signed_levels[a[x] - kernels::scaled(b[x], e.gain_q8) + 255]++;
     }
     samples += width_;
   }
+  std::array<uint32_t, 256> magnitudes{};
+  magnitudes[0] = signed_levels[255];
+  for (int k = 1; k < 256; k++)
+    magnitudes[k] = signed_levels[255 + k] + signed_levels[255 - k];
   e.sigma = histogram_median(magnitudes.data(), 256, 0, samples, true) /
             kHalfNormalMedian;
   e.shift = histogram_median(signed_levels.data(), 511, -255, samples, false);

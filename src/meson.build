@@ -4,14 +4,30 @@ reldisp_core_sources = files(
   'scene.cpp',
   'camera-motion.cpp',
   'motion-kernels.cpp',
+  'motion-kernels-baseline.cpp',
 )
+core_cpp_args = ['-DRELDISP_CORE_COMPILATION', '-O3']
+core_objects = []
+
+# The same kernels for AVX2, chosen at run time where the processor has it.
+if host_machine.cpu_family() == 'x86_64' and cxx.has_argument('-mavx2')
+  kernels_avx2 = static_library('reldisp-kernels-avx2',
+    files('motion-kernels-avx2.cpp'),
+    cpp_args : ['-O3', '-mavx2'],
+    gnu_symbol_visibility : 'hidden',
+    pic : true,
+  )
+  core_objects += kernels_avx2.extract_all_objects(recursive : false)
+  core_cpp_args += ['-DRELDISP_HAVE_AVX2_KERNELS']
+endif
 
 # Static and position independent: linked into the plugin and the tests,
 # with only the C API visible.
 reldisp_core = static_library('reldisp-core',
   reldisp_core_sources,
   # The motion pass is written for the vectoriser, which -O3 turns on fully.
-  cpp_args : ['-DRELDISP_CORE_COMPILATION', '-O3'],
+  cpp_args : core_cpp_args,
+  objects : core_objects,
   gnu_symbol_visibility : 'hidden',
   pic : true,
   dependencies : [opencv_dep],

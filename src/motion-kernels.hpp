@@ -2,7 +2,7 @@
 //
 // The per-row loops of the motion pass, written so that the compiler
 // vectorises them (16-bit lanes); built for AVX2 and for the baseline, the
-// better one chosen when the library loads.
+// better one chosen at run time (motion-kernels.cpp).
 
 #pragma once
 
