@@ -21,6 +21,9 @@ void difference_and_store(const uint8_t *__restrict cur,
     }
     return;
   }
+  // kernels::scaled() spelled out: an inline function used here would be
+  // emitted with AVX2 instructions in the AVX2 build, and the linker may
+  // then hand that copy to the baseline code too.
   for (int x = 0; x < width; x++) {
     const uint8_t a = cur[x];
     uint32_t b = (static_cast<uint32_t>(ref[x]) * gain_q8 + 128) >> 8;

@@ -7,7 +7,6 @@ reldisp), so that they stay true to the code.
 """
 
 import glob
-import math
 import os
 import shutil
 import sys
@@ -22,20 +21,16 @@ TOP = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(TOP, "docs", "img")
 
 
-def frame(name, frames, src="", reldisp="", width=640, height=480,
-          scale_width=None):
+def frame(name, frames, src="", reldisp="", width=640, height=480):
     """Saves the last of `frames` output frames as OUT/name."""
     tmp = tempfile.mkdtemp()
-    scale = (f"videoscale ! video/x-raw,width={scale_width},"
-             f"height={int(scale_width * height / (2 * width))} ! "
-             if scale_width else "")
     description = (
         f"reldisptestsrc view=left num-buffers={frames} {src} ! "
         f"video/x-raw,width={width},height={height} ! r.sink_left "
         f"reldisptestsrc view=right num-buffers={frames} {src} ! "
         f"video/x-raw,width={width},height={height} ! r.sink_right "
         f"reldisp name=r baseline=0.08 hfov=60 {reldisp} ! videoconvert ! "
-        f"{scale}pngenc ! multifilesink location={tmp}/%04d.png")
+        f"pngenc ! multifilesink location={tmp}/%04d.png")
     pipeline = Gst.parse_launch(description)
     pipeline.set_state(Gst.State.PLAYING)
     msg = pipeline.get_bus().timed_pop_filtered(

@@ -24,3 +24,8 @@ test('soak/100000-frames', bench_element,
   suite : 'soak',
   is_parallel : false,
 )
+
+executable('noise-probe',
+  files('noise-probe.cpp'),
+  dependencies : [reldisp_core_dep, synthetic_dep],
+)
