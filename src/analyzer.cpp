@@ -3,6 +3,7 @@
 // The C API: validation, the stereo frame state machine and the conjugate
 // pairs.  Every entry point catches what C++ may throw.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -11,15 +12,35 @@
 #include <new>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "camera-motion.hpp"
+#include "objects.hpp"
 #include "reldisp-core.h"
+
+namespace {
+
+struct CalibrationPoint {
+  double disparity;  // measured, before disparity_offset
+  double distance;
+};
+
+}  // namespace
 
 struct _ReldispAnalyzer {
   ReldispParams params;
   reldisp::CameraMotion cameras[2];
+  std::vector<ReldispRegion> regions[2];
+  reldisp::ObjectTracker tracker;
   bool have_time = false;
   int64_t reference_time = 0;
+  // The nearest valid object's recent disparities (the same id, oldest
+  // first), for calibration.
+  bool have_nearest = false;
+  uint32_t nearest_id = 0;
+  std::vector<double> nearest_disparities;
+  int nearest_width = 0;
+  std::vector<CalibrationPoint> calibration_points;
   std::string last_error;
 };
 
@@ -27,9 +48,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Calibration uses the median disparity of the nearest object over this
+// many recent frames (half a second at 30 frames per second): steadier than
+// one frame, and still the object where it stands now.
+constexpr size_t kCalibrationFrames = 15;
+
 reldisp::MotionSettings motion_settings(const ReldispParams &p) {
-  return {p.blur_sigma, p.threshold, p.noise_factor, p.min_pixels,
-          p.border_margin};
+  return {p.blur_sigma,    p.threshold, p.noise_factor,   p.min_pixels,
+          p.border_margin, p.min_area,  p.merge_distance, !p.separate_objects};
 }
 
 bool finite_in(double v, double lo, double hi) {
@@ -57,6 +83,28 @@ const char *check_params(const ReldispParams &p) {
                  RELDISP_MAX_FRAME_SIDE))
     return "disparity_offset must be between -16384 and 16384";
   if (p.max_frame_gap_ns < 0) return "max_frame_gap_ns must not be negative";
+  if (p.min_area < 1 || p.min_area > 1 << 24)
+    return "min_area must be between 1 and 16777216";
+  if (p.merge_distance < 0 || p.merge_distance > 256)
+    return "merge_distance must be between 0 and 256";
+  if (p.max_objects < 1 || p.max_objects > RELDISP_MAX_OBJECTS)
+    return "max_objects must be between 1 and 16";
+  if (!finite_in(p.min_disparity, -RELDISP_MAX_FRAME_SIDE,
+                 RELDISP_MAX_FRAME_SIDE))
+    return "min_disparity must be between -16384 and 16384";
+  if (!finite_in(p.max_disparity, 0.0, RELDISP_MAX_FRAME_SIDE))
+    return "max_disparity must be between 0 (half the width) and 16384";
+  if (p.max_disparity > 0.0 && p.max_disparity < p.min_disparity)
+    return "max_disparity must not be below min_disparity";
+  if (!finite_in(p.vertical_offset, -RELDISP_MAX_FRAME_SIDE,
+                 RELDISP_MAX_FRAME_SIDE))
+    return "vertical_offset must be between -16384 and 16384";
+  if (!finite_in(p.distance_scale, 0.0, 1e9))
+    return "distance_scale must be between 0 (unknown) and 1e9";
+  if (!finite_in(p.smoothing, 0.0, 60.0))
+    return "smoothing must be between 0 (off) and 60 seconds";
+  if (!finite_in(p.smoothing_beta, 0.0, 100.0))
+    return "smoothing_beta must be between 0 and 100";
   return nullptr;
 }
 
@@ -80,10 +128,21 @@ void fill_object(const ReldispParams &p, int width,
 
   // The same object in both views (same rows), and a frame whose motion
   // means something (no global brightness change).
+  // An edge at a border in either view is clipped there, so it says nothing
+  // about the rows; of the others one must agree (a faint top, a head moving
+  // barely above the threshold, may be found in one view only).
+  const double vo = p.vertical_offset;
+  const bool top_clipped = left.top_at_border || right.top_at_border;
+  const bool bottom_clipped = left.bottom_at_border || right.bottom_at_border;
+  const bool tops_agree = !top_clipped && std::fabs(left.y0 - right.y0 - vo) <=
+                                              p.vertical_tolerance;
+  const bool bottoms_agree =
+      !bottom_clipped &&
+      std::fabs(left.y1 - right.y1 - vo) <= p.vertical_tolerance;
+  const bool rows_agree =
+      tops_agree || bottoms_agree || (top_clipped && bottom_clipped);
   const bool comparable =
-      std::fabs(left.y0 - right.y0) <= p.vertical_tolerance &&
-      std::fabs(left.y1 - right.y1) <= p.vertical_tolerance &&
-      !left.brightness_change && !right.brightness_change;
+      rows_agree && !left.brightness_change && !right.brightness_change;
 
   object.leftmost_disparity = left.x0 - right.x0;
   object.rightmost_disparity = left.x1 - right.x1;
@@ -116,11 +175,105 @@ void fill_object(const ReldispParams &p, int width,
   }
   object.valid = pairs > 0;
   object.disparity = pairs ? sum / pairs : 0.0;
+  object.raw_disparity = object.disparity;
 
-  object.has_distance =
-      reldisp_distance_from_disparity(&p, width, object.disparity,
-                                      &object.relative_distance,
-                                      &object.distance);
+  object.has_distance = reldisp_distance_from_disparity(
+      &p, width, object.disparity, &object.relative_distance, &object.distance);
+}
+
+// A region as the camera motion of one object: the region's box and borders
+// with the camera-wide threshold, noise and brightness.
+ReldispCameraMotion region_motion(const ReldispCameraMotion &camera,
+                                  const ReldispRegion &region) {
+  ReldispCameraMotion m = camera;
+  m.motion = 1;
+  m.x0 = region.x0;
+  m.y0 = region.y0;
+  m.x1 = region.x1;
+  m.y1 = region.y1;
+  m.moving_pixels = region.moving_pixels;
+  m.left_at_border = region.left_at_border;
+  m.right_at_border = region.right_at_border;
+  m.top_at_border = region.top_at_border;
+  m.bottom_at_border = region.bottom_at_border;
+  return m;
+}
+
+// Pairs the cameras' regions into objects, follows them, and orders them
+// nearest valid first.
+void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
+                  ReldispResult *result) {
+  const ReldispParams &p = a->params;
+  int pieces_left[RELDISP_MAX_OBJECTS] = {0};
+  int pieces_right[RELDISP_MAX_OBJECTS] = {0};
+  for (int c = 0; c < 2; c++) {
+    const std::vector<ReldispRegion> &regions = a->regions[c];
+    result->n_regions[c] = static_cast<uint32_t>(regions.size());
+    for (size_t i = 0; i < regions.size(); i++)
+      result->regions[c][i] = regions[i];
+  }
+  uint32_t n = 0;
+  if (!p.separate_objects) {
+    // The paper's method: all of a camera's motion is one object.
+    const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
+    const ReldispCameraMotion &r = result->cameras[RELDISP_CAMERA_RIGHT];
+    if (l.motion && r.motion) {
+      ReldispObject &o = result->objects[n++];
+      fill_object(p, width, l, r, o);
+      o.left_region = o.right_region = 0;
+      for (int c = 0; c < 2; c++)
+        for (uint32_t i = 0; i < result->n_regions[c]; i++)
+          result->regions[c][i].object = 0;
+    }
+  } else {
+    const auto matches = reldisp::match_regions(
+        p, width, result->regions[0], static_cast<int>(result->n_regions[0]),
+        result->regions[1], static_cast<int>(result->n_regions[1]));
+    for (const reldisp::RegionMatch &m : matches) {
+      if (n >= RELDISP_MAX_OBJECTS) break;
+      ReldispObject &o = result->objects[n++];
+      fill_object(p, width, region_motion(result->cameras[0], m.left),
+                  region_motion(result->cameras[1], m.right), o);
+      o.left_region = m.left_first;
+      o.right_region = m.right_first;
+      pieces_left[n - 1] = m.left_count;
+      pieces_right[n - 1] = m.right_count;
+    }
+  }
+  a->tracker.update(p, width, timestamp, result->objects, n, result->alignment);
+  // Nearest valid first; the pieces follow their objects.
+  int order[RELDISP_MAX_OBJECTS];
+  for (uint32_t k = 0; k < n; k++) order[k] = static_cast<int>(k);
+  std::stable_sort(order, order + n, [result](int x, int y) {
+    const ReldispObject &a = result->objects[x], &b = result->objects[y];
+    if (a.valid != b.valid) return a.valid > b.valid;
+    return a.disparity > b.disparity;
+  });
+  ReldispObject sorted[RELDISP_MAX_OBJECTS];
+  for (uint32_t k = 0; k < n; k++) sorted[k] = result->objects[order[k]];
+  n = std::min<uint32_t>(n, static_cast<uint32_t>(p.max_objects));
+  result->n_objects = n;
+  for (uint32_t k = 0; k < n; k++) {
+    result->objects[k] = sorted[k];
+    if (!p.separate_objects) continue;
+    const ReldispObject &o = result->objects[k];
+    for (int i = 0; i < pieces_left[order[k]]; i++)
+      result->regions[0][o.left_region + i].object = static_cast<int>(k);
+    for (int i = 0; i < pieces_right[order[k]]; i++)
+      result->regions[1][o.right_region + i].object = static_cast<int>(k);
+  }
+  for (uint32_t k = n; k < RELDISP_MAX_OBJECTS; k++)
+    std::memset(&result->objects[k], 0, sizeof(result->objects[k]));
+  a->have_nearest = n > 0 && result->objects[0].valid;
+  if (a->have_nearest) {
+    const ReldispObject &o = result->objects[0];
+    if (o.id != a->nearest_id) a->nearest_disparities.clear();
+    if (a->nearest_disparities.size() >= kCalibrationFrames)
+      a->nearest_disparities.erase(a->nearest_disparities.begin());
+    a->nearest_disparities.push_back(o.raw_disparity);
+    a->nearest_id = o.id;
+    a->nearest_width = width;
+  }
 }
 
 void clear_mask(uint8_t *mask, int stride, int width, int height) {
@@ -207,18 +360,89 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     const reldisp::MotionSettings settings = motion_settings(a->params);
     for (int c = 0; c < 2; c++) {
       // Analysing also makes the frame the camera's next reference.
-      a->cameras[c].analyse(*frames[c], settings, result->cameras[c], masks[c],
-                            mask_strides[c]);
+      a->cameras[c].analyse(*frames[c], settings, result->cameras[c],
+                            a->regions[c], masks[c], mask_strides[c]);
     }
-    const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
-    const ReldispCameraMotion &r = result->cameras[RELDISP_CAMERA_RIGHT];
-    if (l.motion && r.motion) {
-      fill_object(a->params, width, l, r, result->objects[0]);
-      result->n_objects = 1;
-    }
+    find_objects(a, width, timestamp, result);
   }
   a->have_time = timestamp >= 0;
   a->reference_time = timestamp;
+  return RELDISP_OK;
+}
+
+double metric_scale(const ReldispParams &p, int width) {
+  if (p.distance_scale > 0.0) return p.distance_scale;
+  if (p.baseline > 0.0 && p.hfov > 0.0)
+    return (width * 0.5) / std::tan(p.hfov * kPi / 360.0) * p.baseline;
+  return 0.0;
+}
+
+ReldispStatus calibrate(ReldispAnalyzer *a, double distance,
+                        ReldispCalibration *out) {
+  if (!(std::isfinite(distance) && distance > 0.0))
+    return fail(a, RELDISP_ERROR_INVALID_ARGUMENT,
+                "the calibration distance must be a positive number of metres");
+  if (!a->have_nearest)
+    return fail(a, RELDISP_ERROR_NOT_READY,
+                "no object with a valid disparity in the last frame to "
+                "calibrate on");
+  ReldispParams p = a->params;
+  std::vector<double> recent = a->nearest_disparities;
+  std::sort(recent.begin(), recent.end());
+  const double d = recent[recent.size() / 2];
+  const CalibrationPoint point{d, distance};
+  ReldispCalibration c{};
+  c.distance = distance;
+  c.disparity = d;
+
+  // An earlier point at a clearly different distance: both unknowns from
+  // Z1 (d1 + o) = Z2 (d2 + o) = S.
+  const CalibrationPoint *other = nullptr;
+  for (const CalibrationPoint &q : a->calibration_points)
+    if (std::fabs(q.distance - distance) >=
+        0.1 * std::max(q.distance, distance))
+      other = &q;
+  const double scale = metric_scale(p, a->nearest_width);
+  if (other) {
+    const double o = (distance * d - other->distance * other->disparity) /
+                     (other->distance - distance);
+    const double s = distance * (d + o);
+    if (!(std::isfinite(o) && std::isfinite(s) && s > 0.0 &&
+          other->disparity + o > 0.0))
+      return fail(a, RELDISP_ERROR_INVALID_ARGUMENT,
+                  "the two calibration points contradict each other (the "
+                  "nearer one must show the larger disparity)");
+    p.disparity_offset = o;
+    p.distance_scale = s;
+    c.solved_scale = c.solved_offset = 1;
+    c.points = 2;
+  } else if (scale > 0.0) {
+    p.disparity_offset = scale / distance - d;
+    c.solved_offset = 1;
+    c.points = 1;
+  } else {
+    const double corrected = d + p.disparity_offset;
+    if (!(corrected > 0.0))
+      return fail(a, RELDISP_ERROR_INVALID_ARGUMENT,
+                  "the object's disparity (with disparity_offset) is not "
+                  "positive, so no scale puts it at a finite distance");
+    p.distance_scale = distance * corrected;
+    c.solved_scale = 1;
+    c.points = 1;
+  }
+  if (const char *why = check_params(p))
+    return fail(a, RELDISP_ERROR_INVALID_ARGUMENT,
+                std::string("calibration gives unusable values: ") + why);
+  a->params = p;
+  // The latest point, and the one it was paired with, for a next call.
+  std::vector<CalibrationPoint> kept;
+  if (other) kept.push_back(*other);
+  kept.push_back(point);
+  a->calibration_points = kept;
+  c.distance_scale = p.distance_scale;
+  c.disparity_offset = p.disparity_offset;
+  if (out) *out = c;
+  a->last_error.clear();
   return RELDISP_OK;
 }
 
@@ -255,6 +479,16 @@ void reldisp_params_init_defaults(ReldispParams *params) {
   params->hfov = 0.0;
   params->disparity_offset = 0.0;
   params->max_frame_gap_ns = 500 * INT64_C(1000000);
+  params->min_area = 24;
+  params->merge_distance = 16;
+  params->max_objects = 8;
+  params->min_disparity = -32.0;
+  params->max_disparity = 0.0;
+  params->vertical_offset = 0.0;
+  params->distance_scale = 0.0;
+  params->smoothing = 0.0;
+  params->smoothing_beta = 0.02;
+  params->separate_objects = 1;
 }
 
 ReldispStatus reldisp_params_validate(const ReldispParams *params,
@@ -309,7 +543,18 @@ void reldisp_analyzer_reset(ReldispAnalyzer *analyzer) {
   if (!analyzer) return;
   analyzer->cameras[0].reset();
   analyzer->cameras[1].reset();
+  analyzer->tracker.reset();
   analyzer->have_time = false;
+  analyzer->have_nearest = false;
+  analyzer->nearest_disparities.clear();
+}
+
+ReldispStatus reldisp_analyzer_calibrate(ReldispAnalyzer *analyzer,
+                                         double distance,
+                                         ReldispCalibration *calibration) {
+  if (!analyzer) return RELDISP_ERROR_INVALID_ARGUMENT;
+  return guarded(analyzer,
+                 [&] { return calibrate(analyzer, distance, calibration); });
 }
 
 ReldispStatus reldisp_analyzer_process_with_masks(
@@ -347,14 +592,16 @@ int reldisp_distance_from_disparity(const ReldispParams *params, int width,
   const double corrected =
       disparity + (params ? params->disparity_offset : 0.0);
   const double half_width = width * 0.5;
-  const bool metric = params && params->baseline > 0.0 && params->hfov > 0.0;
+  const bool metric =
+      params && (params->distance_scale > 0.0 ||
+                 (params->baseline > 0.0 && params->hfov > 0.0));
   if (relative_distance)
     *relative_distance = corrected > 0.0 ? half_width / corrected : inf;
   if (distance) {
     *distance = 0.0;
     if (metric) {
-      const double focal = half_width / std::tan(params->hfov * kPi / 360.0);
-      *distance = corrected > 0.0 ? focal * params->baseline / corrected : inf;
+      const double scale = metric_scale(*params, width);
+      *distance = corrected > 0.0 ? scale / corrected : inf;
     }
   }
   return metric;
@@ -376,6 +623,8 @@ const char *reldisp_status_to_string(ReldispStatus status) {
       return "out of memory";
     case RELDISP_ERROR_INTERNAL:
       return "internal error";
+    case RELDISP_ERROR_NOT_READY:
+      return "not ready";
   }
   return "unknown status";
 }

@@ -2,14 +2,14 @@
 
 #include "camera-motion.hpp"
 
-#include "motion-kernels.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
+
+#include "motion-kernels.hpp"
 
 namespace reldisp {
 
@@ -42,6 +42,12 @@ constexpr int kGainMinimumLevel = 32;
 // frame is flagged and not measured.  Smaller changes (flicker, slow
 // exposure drift) are compensated.
 constexpr double kBrightnessJump = 0.04;
+
+// The coarse pass: a block moves when its mean |difference| is this many of
+// its own noise deviations above the noise mean (or above half the pixel
+// threshold, whichever is higher): a block inside anything the pixel test
+// would find passes, and a frame of noise gives about one block in 10^5.
+constexpr double kBlockNoiseFactor = 5.0;
 
 // What compensation leaves over (the median signed difference, grey levels)
 // beyond this is a change that is not a gain either: flagged too.
@@ -120,6 +126,7 @@ void CameraMotion::reset() {
 void CameraMotion::store_reference(const ReldispPlane &frame) {
   const size_t size = static_cast<size_t>(frame.width) * frame.height;
   if (reference_.size() != size) reference_.resize(size);
+  if (next_reference_.size() != size) next_reference_.resize(size);
   for (int y = 0; y < frame.height; y++) {
     std::memcpy(reference_.data() + static_cast<size_t>(y) * frame.width,
                 frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
@@ -225,8 +232,7 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
       sampled++;
       if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
       const int bin =
-          static_cast<int>((a[x] * kReciprocal[b[x]] + (1u << 15)) >> 16) -
-          512;
+          static_cast<int>((a[x] * kReciprocal[b[x]] + (1u << 15)) >> 16) - 512;
       ratios[std::clamp(bin, 0, kRatioBins - 1)]++;
       bright++;
     }
@@ -235,12 +241,13 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
   e.gain = 1.0;
   if (bright >= sampled / 2) {
     // A histogram of whole bins: level k stands for [k - 0.5, k + 0.5).
-    e.gain = 0.5 + (histogram_median(ratios.data(), kRatioBins, 0, bright,
-                                     false)) / 1024.0;
+    e.gain =
+        0.5 + (histogram_median(ratios.data(), kRatioBins, 0, bright, false)) /
+                  1024.0;
   }
   if (std::fabs(e.gain - 1.0) < kNegligibleGainChange) e.gain = 1.0;
-  e.gain_q8 = static_cast<uint16_t>(
-      std::clamp(std::lround(e.gain * 256.0), 1L, 4096L));
+  e.gain_q8 =
+      static_cast<uint16_t>(std::clamp(std::lround(e.gain * 256.0), 1L, 4096L));
 
   // Robust estimates on the gain-compensated difference: the median of its
   // magnitude gives the noise, the median of its sign what compensation
@@ -278,26 +285,317 @@ double CameraMotion::automatic_threshold(double noise_sigma,
   return std::max(kMinimumAutomaticThreshold, mean + noise_factor * deviation);
 }
 
+void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
+                               double block_threshold) {
+  const int w = width_, h = height_;
+  blocks_x_ = (w + kBlockSize - 1) / kBlockSize;
+  blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
+  block_sums_.assign(blocks_x_, 0);
+  active_.resize(static_cast<size_t>(blocks_x_) * blocks_y_);
+  const int full_blocks = w / kBlockSize;
+  const int last_columns = w - full_blocks * kBlockSize;
+  for (int y = 0; y < h; y++) {
+    const uint8_t *cur = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
+    const size_t row = static_cast<size_t>(y) * w;
+    kernels::difference_copy_and_sum(cur, reference_.data() + row, gain_q8,
+                                     next_reference_.data() + row,
+                                     block_sums_.data(), w);
+    if ((y + 1) % kBlockSize != 0 && y != h - 1) continue;
+    const int rows = y % kBlockSize + 1;
+    uint8_t *active =
+        active_.data() + static_cast<size_t>(y / kBlockSize) * blocks_x_;
+    const uint32_t *sums = block_sums_.data();
+    const auto limit =
+        static_cast<uint32_t>(block_threshold * rows * kBlockSize);
+    for (int b = 0; b < full_blocks; b++) active[b] = sums[b] > limit;
+    if (last_columns) {
+      active[full_blocks] =
+          sums[full_blocks] >
+          static_cast<uint32_t>(block_threshold * rows * last_columns);
+    }
+    std::fill(block_sums_.begin(), block_sums_.end(), 0u);
+  }
+}
+
+void CameraMotion::find_components(int merge_blocks, bool single_region) {
+  const int bx = blocks_x_, by = blocks_y_;
+  // Growing the moving blocks by merge_blocks joins the parts of one mover
+  // (an arm and a torso) and leaves a margin around each.
+  grown_.resize(active_.size());
+  grown_rows_.resize(active_.size());
+  const int m = merge_blocks;
+  // Shifted ORs, whole rows at a time, so that the loops vectorise.
+  for (int y = 0; y < by; y++) {
+    const uint8_t *a = active_.data() + static_cast<size_t>(y) * bx;
+    uint8_t *g = grown_rows_.data() + static_cast<size_t>(y) * bx;
+    std::memcpy(g, a, bx);
+    for (int k = 1; k <= m && k < bx; k++) {
+      for (int x = 0; x < bx - k; x++) g[x] |= a[x + k];
+      for (int x = k; x < bx; x++) g[x] |= a[x - k];
+    }
+  }
+  for (int y = 0; y < by; y++) {
+    uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
+    std::memset(g, 0, bx);
+    for (int k = std::max(0, y - m); k <= std::min(by - 1, y + m); k++) {
+      const uint8_t *h = grown_rows_.data() + static_cast<size_t>(k) * bx;
+      for (int x = 0; x < bx; x++) g[x] |= h[x];
+    }
+  }
+
+  // Runs of grown blocks, joined with the overlapping runs of the row above.
+  runs_.clear();
+  auto root = [this](int i) {
+    while (runs_[i].parent != i) {
+      runs_[i].parent = runs_[runs_[i].parent].parent;
+      i = runs_[i].parent;
+    }
+    return i;
+  };
+  size_t above_begin = 0, above_end = 0;
+  for (int y = 0; y < by; y++) {
+    const uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
+    const size_t row_begin = runs_.size();
+    int x = 0;
+    while (x < bx) {
+      // Mostly still: skip eight blocks at a time.
+      uint64_t eight;
+      if (x + 8 <= bx && (std::memcpy(&eight, g + x, 8), eight == 0)) {
+        x += 8;
+        continue;
+      }
+      if (!g[x]) {
+        x++;
+        continue;
+      }
+      const int start = x;
+      while (x < bx && g[x]) x++;
+      const int index = static_cast<int>(runs_.size());
+      runs_.push_back({y, start, x, index});
+      for (size_t j = above_begin; j < above_end; j++) {
+        const Run &r = runs_[j];
+        if (r.x1 <= start || r.x0 >= x) continue;
+        const int a = root(index), b = root(static_cast<int>(j));
+        if (a != b) runs_[std::max(a, b)].parent = std::min(a, b);
+      }
+    }
+    above_begin = row_begin;
+    above_end = runs_.size();
+  }
+
+  components_.clear();
+  std::vector<int> &component_of = scratch_index_;
+  component_of.assign(runs_.size(), -1);
+  for (size_t i = 0; i < runs_.size(); i++) {
+    const int r = root(static_cast<int>(i));
+    const Run &run = runs_[i];
+    int &c = component_of[r];
+    if (c < 0) {
+      c = static_cast<int>(components_.size());
+      components_.push_back({run.x0, run.y, run.x1, run.y + 1});
+    } else {
+      Component &k = components_[c];
+      k.x0 = std::min(k.x0, run.x0);
+      k.x1 = std::max(k.x1, run.x1);
+      k.y1 = run.y + 1;
+    }
+    runs_[i].parent = r;  // flattened: a run's root names its component
+  }
+  if (single_region && components_.size() > 1) {
+    Component all = components_[0];
+    for (const Component &c : components_) {
+      all.x0 = std::min(all.x0, c.x0);
+      all.x1 = std::max(all.x1, c.x1);
+      all.y0 = std::min(all.y0, c.y0);
+      all.y1 = std::max(all.y1, c.y1);
+    }
+    components_.assign(1, all);
+    run_component_.assign(runs_.size(), 0);
+    return;
+  }
+
+  // Column-run segmentation on top: components sharing columns are one
+  // region (a head above shoulders, legs below a torso), because what is
+  // measured is where motion begins and ends along the rows.
+  std::vector<int> &merged_into = scratch_merge_;
+  merged_into.resize(components_.size());
+  for (size_t i = 0; i < components_.size(); i++)
+    merged_into[i] = static_cast<int>(i);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t i = 0; i < components_.size(); i++) {
+      if (merged_into[i] != static_cast<int>(i)) continue;
+      for (size_t j = i + 1; j < components_.size(); j++) {
+        if (merged_into[j] != static_cast<int>(j)) continue;
+        Component &a = components_[i];
+        const Component &b = components_[j];
+        if (b.x1 <= a.x0 || b.x0 >= a.x1) continue;
+        a.x0 = std::min(a.x0, b.x0);
+        a.x1 = std::max(a.x1, b.x1);
+        a.y0 = std::min(a.y0, b.y0);
+        a.y1 = std::max(a.y1, b.y1);
+        merged_into[j] = static_cast<int>(i);
+        changed = true;
+      }
+    }
+  }
+  // Renumber the survivors densely.
+  std::vector<int> &renumbered = scratch_renumber_;
+  renumbered.assign(components_.size(), -1);
+  size_t kept = 0;
+  for (size_t i = 0; i < components_.size(); i++) {
+    if (merged_into[i] != static_cast<int>(i)) continue;
+    renumbered[i] = static_cast<int>(kept);
+    components_[kept++] = components_[i];
+  }
+  auto final_of = [&](int c) {
+    while (merged_into[c] != c) c = merged_into[c];
+    return renumbered[c];
+  };
+  run_component_.resize(runs_.size());
+  for (size_t i = 0; i < runs_.size(); i++)
+    run_component_[i] = final_of(component_of[runs_[i].parent]);
+  components_.resize(kept);
+}
+
+namespace {
+
+constexpr uint16_t kNoLabel = 0xffff;
+
+}  // namespace
+
+bool CameraMotion::measure_component(const ReldispPlane &frame,
+                                     const PixelBox &box, int label,
+                                     const MotionSettings &settings,
+                                     uint16_t gain_q8, Thresholds thresholds,
+                                     uint8_t *mask, int mask_stride,
+                                     ReldispRegion &region) {
+  const int w = width_, h = height_;
+  const int r = radius_;
+  const int taps = 2 * r + 1;
+  const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
+  const int first_x = box.x0 - r;  // padded_row_[i] is column first_x + i
+  const int diff_x0 = std::max(0, first_x);
+  const int diff_x1 = std::min(w, box.x1 + r);
+
+  padded_row_.resize(static_cast<size_t>(bw) + 2 * r);
+  raw_ring_.resize(static_cast<size_t>(taps) * bw);
+  ring_.resize(static_cast<size_t>(taps) * bw);
+  filtered_row_.resize(bw);
+  mask_row_.resize(bw);
+  column_count16_.assign(bw, 0);
+  column_mass32_.assign(bw, 0);
+  row_count_.assign(bh, 0);
+  row_mass_.assign(bh, 0.0f);
+
+  uint8_t *padded = padded_row_.data();
+  uint8_t *diff = padded + (diff_x0 - first_x);
+  int next_row = std::max(0, box.y0 - r);
+  uint32_t moving = 0;
+  for (int y = box.y0; y < box.y1; y++) {
+    const int needed = std::min(y + r, h - 1);
+    for (; next_row <= needed; next_row++) {
+      const size_t slot = static_cast<size_t>(next_row % taps) * bw;
+      const size_t row = static_cast<size_t>(next_row) * w;
+      kernels::difference(
+          frame.data + static_cast<ptrdiff_t>(next_row) * frame.stride +
+              diff_x0,
+          reference_.data() + row + diff_x0, gain_q8, diff, diff_x1 - diff_x0);
+      // Outside the frame the filter sees the edge pixel repeated.
+      for (int i = 0; i < diff_x0 - first_x; i++) padded[i] = diff[0];
+      for (int i = diff_x1 - first_x; i < bw + 2 * r; i++)
+        padded[i] = diff[diff_x1 - diff_x0 - 1];
+      std::memcpy(raw_ring_.data() + slot, padded + r, bw);
+      kernels::filter_row(padded, kernel_h_.data(), taps, bw,
+                          ring_.data() + slot);
+    }
+
+    const uint16_t *rows[kMaxTaps];
+    for (int k = -r; k <= r; k++) {
+      const int j = std::clamp(y + k, 0, h - 1);
+      rows[k + r] = ring_.data() + static_cast<size_t>(j % taps) * bw;
+    }
+    uint16_t *filtered = filtered_row_.data();
+    kernels::filter_column(rows, kernel_v_.data(), taps, bw, filtered);
+    if (box.shared) {
+      // Pixels of another region in this box are not this region's.
+      const uint16_t *labels = pixel_labels_.data() +
+                               static_cast<size_t>(y / kBlockSize) * blocks_x_;
+      for (int i = 0; i < bw; i++)
+        if (labels[(box.x0 + i) / kBlockSize] != label) filtered[i] = 0;
+    }
+
+    const uint8_t *raw = raw_ring_.data() + static_cast<size_t>(y % taps) * bw;
+    uint8_t *mask_row =
+        mask ? (box.shared
+                    ? mask_row_.data()
+                    : mask + static_cast<ptrdiff_t>(y) * mask_stride + box.x0)
+             : nullptr;
+    uint32_t row_mass = 0;
+    const int row_count = kernels::threshold_and_project(
+        filtered, raw, bw, thresholds.filtered_q8, thresholds.raw_minimum,
+        column_count16_.data(), column_mass32_.data(), &row_mass, mask_row);
+    if (mask && box.shared) {
+      uint8_t *out = mask + static_cast<ptrdiff_t>(y) * mask_stride + box.x0;
+      for (int i = 0; i < bw; i++) out[i] |= mask_row_[i];
+    }
+    row_count_[y - box.y0] = row_count;
+    row_mass_[y - box.y0] = static_cast<float>(row_mass);
+    moving += static_cast<uint32_t>(row_count);
+  }
+  if (moving < static_cast<uint32_t>(std::max(1, settings.min_area)))
+    return false;
+
+  column_count_.resize(bw);
+  column_mass_.resize(bw);
+  int moving_columns = 0;
+  for (int x = 0; x < bw; x++) {
+    column_count_[x] = column_count16_[x];
+    column_mass_[x] = static_cast<float>(column_mass32_[x]);
+    moving_columns += column_count_[x] >= settings.min_pixels;
+  }
+
+  const int search_radius = r + 2;
+  int first_column, last_column, first_row, last_row;
+  double x0, x1, y0, y1;
+  if (!profile_extremities(column_count_.data(), column_mass_.data(), bw,
+                           settings.min_pixels, search_radius, first_column,
+                           last_column, x0, x1))
+    return false;
+  // Motion only a column or two wide (a slow edge moving less than a pixel)
+  // puts fewer than min_pixels in any row: a row then needs a moving pixel
+  // in as many columns as move.
+  const int row_minimum =
+      std::max(1, std::min(settings.min_pixels, moving_columns));
+  if (!profile_extremities(row_count_.data(), row_mass_.data(), bh, row_minimum,
+                           search_radius, first_row, last_row, y0, y1))
+    return false;
+
+  const int margin = settings.border_margin;
+  region.x0 = box.x0 + x0;
+  region.x1 = box.x0 + x1;
+  region.y0 = box.y0 + y0;
+  region.y1 = box.y0 + y1;
+  region.moving_pixels = moving;
+  region.left_at_border = box.x0 + first_column <= margin;
+  region.right_at_border = w - 1 - (box.x0 + last_column) <= margin;
+  region.top_at_border = box.y0 + first_row <= margin;
+  region.bottom_at_border = h - 1 - (box.y0 + last_row) <= margin;
+  region.object = -1;
+  return true;
+}
+
 void CameraMotion::analyse(const ReldispPlane &frame,
                            const MotionSettings &settings,
-                           ReldispCameraMotion &out, uint8_t *mask,
+                           ReldispCameraMotion &out,
+                           std::vector<ReldispRegion> &regions, uint8_t *mask,
                            int mask_stride) {
   prepare_kernel(settings.blur_sigma);
   const int w = width_;
   const int h = height_;
   const int r = radius_;
-  const int taps = 2 * r + 1;
 
-  padded_row_.resize(static_cast<size_t>(w) + 2 * r);
-  raw_ring_.resize(static_cast<size_t>(taps) * w);
-  ring_.resize(static_cast<size_t>(taps) * w);
-  filtered_row_.resize(w);
-  column_count16_.assign(w, 0);
-  column_mass32_.assign(w, 0);
-  row_count_.assign(h, 0);
-  row_mass_.assign(h, 0.0f);
-
-  // Before the pass below overwrites the reference.
+  // Before the pass below replaces the reference.
   const NoiseEstimate noise = estimate_noise(frame);
   const double noise_sigma = noise.sigma;
   const double threshold =
@@ -306,63 +604,84 @@ void CameraMotion::analyse(const ReldispPlane &frame,
           : automatic_threshold(noise_sigma, settings.noise_factor);
   // The filtered difference is in 1/256 grey levels; a pixel's own
   // difference (whole grey levels) passes when it is above the threshold.
-  const uint16_t threshold_q8 = static_cast<uint16_t>(
-      std::min(65280L, std::lround(threshold * 256.0)));
-  const uint8_t raw_minimum =
-      static_cast<uint8_t>(std::min(255, threshold_q8 / 256 + 1));
+  Thresholds thresholds;
+  thresholds.filtered_q8 =
+      static_cast<uint16_t>(std::min(65280L, std::lround(threshold * 256.0)));
+  thresholds.raw_minimum =
+      static_cast<uint8_t>(std::min(255, thresholds.filtered_q8 / 256 + 1));
 
-  uint8_t *padded = padded_row_.data();
-  int next_row = 0;
-  uint32_t moving = 0;
-  for (int y = 0; y < h; y++) {
-    const int needed = std::min(y + r, h - 1);
-    for (; next_row <= needed; next_row++) {
-      const size_t slot = static_cast<size_t>(next_row % taps) * w;
-      uint8_t *ref = reference_.data() + static_cast<size_t>(next_row) * w;
-      const uint8_t *cur =
-          frame.data + static_cast<ptrdiff_t>(next_row) * frame.stride;
-      // The difference, and the current row becomes the next reference:
-      // one pass, no separate copy of the frame.
-      kernels::difference_and_store(cur, ref, noise.gain_q8, padded + r, w);
-      std::memcpy(raw_ring_.data() + slot, padded + r, w);
-      for (int i = 0; i < r; i++) {
-        padded[i] = padded[r];
-        padded[w + r + i] = padded[w + r - 1];
+  const double block_noise =
+      kHalfNormalMean * noise_sigma +
+      std::min(kBlockNoiseFactor, settings.noise_factor) *
+          kHalfNormalDeviation * noise_sigma / kBlockSize;
+  const double block_threshold =
+      std::min(threshold, std::max(0.5 * threshold, block_noise));
+  coarse_pass(frame, noise.gain_q8, block_threshold);
+  const int merge_blocks =
+      (settings.merge_distance + 2 * kBlockSize - 1) / (2 * kBlockSize);
+  find_components(merge_blocks, settings.single_region);
+
+  // Each component's pixel box, with room for the filter and for the
+  // sub-pixel search beyond its blocks.
+  const int pad = r + 2;
+  boxes_.clear();
+  for (const Component &c : components_) {
+    PixelBox b;
+    b.x0 = std::max(0, c.x0 * kBlockSize - pad);
+    b.y0 = std::max(0, c.y0 * kBlockSize - pad);
+    b.x1 = std::min(w, c.x1 * kBlockSize + pad);
+    b.y1 = std::min(h, c.y1 * kBlockSize + pad);
+    b.shared = false;
+    boxes_.push_back(b);
+  }
+  bool any_shared = false;
+  for (size_t i = 0; i < boxes_.size(); i++)
+    for (size_t j = i + 1; j < boxes_.size(); j++) {
+      PixelBox &a = boxes_[i], &b = boxes_[j];
+      if (a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) {
+        a.shared = b.shared = true;
+        any_shared = true;
       }
-      kernels::filter_row(padded, kernel_h_.data(), taps, w,
-                          ring_.data() + slot);
     }
-
-    const uint16_t *rows[kMaxTaps];
-    for (int k = -r; k <= r; k++) {
-      const int j = std::clamp(y + k, 0, h - 1);
-      rows[k + r] = ring_.data() + static_cast<size_t>(j % taps) * w;
+  if (any_shared) {
+    // Which component each block belongs to, for the shared boxes.
+    pixel_labels_.assign(static_cast<size_t>(blocks_x_) * blocks_y_, kNoLabel);
+    for (size_t i = 0; i < runs_.size(); i++) {
+      const Run &run = runs_[i];
+      uint16_t *row =
+          pixel_labels_.data() + static_cast<size_t>(run.y) * blocks_x_;
+      const auto label =
+          static_cast<uint16_t>(std::min<int>(run_component_[i], kNoLabel - 1));
+      for (int x = run.x0; x < run.x1; x++) row[x] = label;
     }
-    kernels::filter_column(rows, kernel_v_.data(), taps, w,
-                           filtered_row_.data());
-
-    const uint8_t *raw = raw_ring_.data() + static_cast<size_t>(y % taps) * w;
-    uint8_t *mask_row =
-        mask ? mask + static_cast<ptrdiff_t>(y) * mask_stride : nullptr;
-    uint32_t row_mass = 0;
-    const int row_count = kernels::threshold_and_project(
-        filtered_row_.data(), raw, w, threshold_q8, raw_minimum,
-        column_count16_.data(), column_mass32_.data(), &row_mass, mask_row);
-    row_count_[y] = row_count;
-    row_mass_[y] = static_cast<float>(row_mass);
-    moving += static_cast<uint32_t>(row_count);
   }
-  // The reference is the frame just analysed now.
+
+  if (mask)
+    for (int y = 0; y < h; y++)
+      std::memset(mask + static_cast<ptrdiff_t>(y) * mask_stride, 0, w);
+
+  // The largest components first, so that a frame of specks still measures
+  // the movers.
+  order_.resize(components_.size());
+  for (size_t i = 0; i < order_.size(); i++) order_[i] = static_cast<int>(i);
+  std::sort(order_.begin(), order_.end(), [this](int a, int b) {
+    const Component &p = components_[a], &q = components_[b];
+    return (p.x1 - p.x0) * (p.y1 - p.y0) > (q.x1 - q.x0) * (q.y1 - q.y0);
+  });
+  regions.clear();
+  for (int i : order_) {
+    if (regions.size() >= static_cast<size_t>(kMaxRegions)) break;
+    ReldispRegion region;
+    if (measure_component(frame, boxes_[i], std::min(i, kNoLabel - 1), settings,
+                          noise.gain_q8, thresholds, mask, mask_stride, region))
+      regions.push_back(region);
+  }
+  std::sort(regions.begin(), regions.end(),
+            [](const ReldispRegion &a, const ReldispRegion &b) {
+              return a.x0 < b.x0;
+            });
+  std::swap(reference_, next_reference_);
   have_reference_ = true;
-
-  column_count_.resize(w);
-  column_mass_.resize(w);
-  for (int x = 0; x < w; x++) {
-    column_count_[x] = column_count16_[x];
-    column_mass_[x] = static_cast<float>(column_mass32_[x]);
-  }
-  int32_t *column_count = column_count_.data();
-  float *column_mass = column_mass_.data();
 
   std::memset(&out, 0, sizeof(out));
   out.threshold = threshold;
@@ -373,38 +692,31 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   // extremity in it means anything.
   out.brightness_change = std::fabs(noise.gain - 1.0) > kBrightnessJump ||
                           std::fabs(noise.shift) >= kBrightnessChangeLevel;
-  out.moving_pixels = moving;
+  if (regions.empty()) return;
 
-  const int search_radius = r + 2;
-  int first_column, last_column, first_row, last_row;
-  double x0, x1, y0, y1;
-  const bool columns =
-      profile_extremities(column_count, column_mass, w, settings.min_pixels,
-                          search_radius, first_column, last_column, x0, x1);
-  if (!columns) return;
-  // Motion only a column or two wide (a slow edge moving less than a pixel)
-  // puts fewer than min_pixels in any row: a row then needs a moving pixel
-  // in as many columns as move.
-  int moving_columns = 0;
-  for (int x = 0; x < w; x++)
-    moving_columns += column_count[x] >= settings.min_pixels;
-  const int row_minimum = std::max(1, std::min(settings.min_pixels,
-                                               moving_columns));
-  const bool rows = profile_extremities(row_count_.data(), row_mass_.data(), h,
-                                        row_minimum, search_radius, first_row,
-                                        last_row, y0, y1);
-  if (!rows) return;
-
-  const int margin = settings.border_margin;
+  // The camera's motion is the union of its regions.
   out.motion = 1;
-  out.x0 = x0;
-  out.x1 = x1;
-  out.y0 = y0;
-  out.y1 = y1;
-  out.left_at_border = first_column <= margin;
-  out.right_at_border = w - 1 - last_column <= margin;
-  out.top_at_border = first_row <= margin;
-  out.bottom_at_border = h - 1 - last_row <= margin;
+  out.x0 = out.y0 = HUGE_VAL;
+  out.x1 = out.y1 = -HUGE_VAL;
+  for (const ReldispRegion &g : regions) {
+    out.moving_pixels += g.moving_pixels;
+    if (g.x0 < out.x0) {
+      out.x0 = g.x0;
+      out.left_at_border = g.left_at_border;
+    }
+    if (g.x1 > out.x1) {
+      out.x1 = g.x1;
+      out.right_at_border = g.right_at_border;
+    }
+    if (g.y0 < out.y0) {
+      out.y0 = g.y0;
+      out.top_at_border = g.top_at_border;
+    }
+    if (g.y1 > out.y1) {
+      out.y1 = g.y1;
+      out.bottom_at_border = g.bottom_at_border;
+    }
+  }
 }
 
 }  // namespace reldisp

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 //
-// Per-camera motion extremities: |Y(t) - Y(t-1)|, Gaussian filter, threshold,
-// and the sub-pixel box of the moving columns and rows, in one pass over the
-// frame with no full-frame intermediate image.
+// Per-camera motion: |Y(t) - Y(t-1)|, Gaussian filter, threshold, and the
+// sub-pixel box of each separate moving region.  A coarse pass over the whole
+// frame (4x4 block sums of the difference, taken while the frame is copied
+// as the next reference) finds where anything moves; the full-resolution
+// filter, threshold and projections then run only there.
 
 #pragma once
 
@@ -19,7 +21,16 @@ struct MotionSettings {
   double noise_factor;
   int min_pixels;
   int border_margin;
+  int min_area;        // moving pixels a region needs to be reported
+  int merge_distance;  // px: regions closer than this are one region
+  bool single_region;  // all motion is one region (the paper's method)
 };
+
+// Side of the coarse pass's blocks, in pixels.
+constexpr int kBlockSize = 4;
+// More regions than this in one camera are noise or texture, not objects:
+// the largest are kept.
+constexpr int kMaxRegions = RELDISP_MAX_REGIONS;
 
 class CameraMotion {
  public:
@@ -31,27 +42,54 @@ class CameraMotion {
   // Throws std::bad_alloc; the frame was validated by the caller.
   void store_reference(const ReldispPlane &frame);
 
-  // Differences frame against the stored reference (same size), fills out,
-  // and makes frame the new reference.  mask, when not null, receives 255
-  // for moving pixels and 0 elsewhere.
+  // Differences frame against the stored reference (same size), fills out
+  // with the whole camera's motion (the union of the regions) and regions
+  // with each region, left to right, and makes frame the new reference.
+  // mask, when not null, receives 255 for moving pixels and 0 elsewhere.
   void analyse(const ReldispPlane &frame, const MotionSettings &settings,
-               ReldispCameraMotion &out, uint8_t *mask, int mask_stride);
+               ReldispCameraMotion &out, std::vector<ReldispRegion> &regions,
+               uint8_t *mask, int mask_stride);
 
  private:
-  void prepare_kernel(double sigma);
   struct NoiseEstimate {
     double gain;       // current / reference brightness
     uint16_t gain_q8;  // the same in 1/256
     double sigma;      // of the compensated difference, grey levels
     double shift;      // its median signed value, grey levels
   };
+  // A connected set of moving blocks: its box in blocks, [x0, x1) x [y0, y1).
+  struct Component {
+    int x0, y0, x1, y1;
+  };
+  // A component's box in pixels; shared when another component's box
+  // overlaps it, so that pixels must be told apart by their block's label.
+  struct PixelBox {
+    int x0, y0, x1, y1;
+    bool shared;
+  };
+  struct Thresholds {
+    uint16_t filtered_q8;
+    uint8_t raw_minimum;
+  };
+
+  void prepare_kernel(double sigma);
   NoiseEstimate estimate_noise(const ReldispPlane &frame) const;
   double automatic_threshold(double noise_sigma, double noise_factor) const;
+  void coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
+                   double block_threshold);
+  void find_components(int merge_blocks, bool single_region);
+  bool measure_component(const ReldispPlane &frame, const PixelBox &box,
+                         int label, const MotionSettings &settings,
+                         uint16_t gain_q8, Thresholds thresholds, uint8_t *mask,
+                         int mask_stride, ReldispRegion &region);
 
   bool have_reference_ = false;
   int width_ = 0;
   int height_ = 0;
+  // The previous frame, and the buffer the current one is copied into;
+  // swapped after each frame.
   std::vector<uint8_t> reference_;
+  std::vector<uint8_t> next_reference_;
 
   // The separable filter in fixed point: horizontal weights sum to 256, the
   // vertical ones to 64, so every intermediate fits 16 bits and the filtered
@@ -62,11 +100,33 @@ class CameraMotion {
   std::vector<uint16_t> kernel_v_;
   double kernel_energy_ = 1.0;  // sum of squared 2D weights (as fractions)
 
+  // The coarse grid: block sums, which blocks move, their components.
+  int blocks_x_ = 0;
+  int blocks_y_ = 0;
+  std::vector<uint32_t> block_sums_;
+  std::vector<uint8_t> active_;
+  std::vector<uint8_t> grown_;
+  std::vector<uint8_t> grown_rows_;  // grown along rows only
+  struct Run {
+    int y, x0, x1;  // [x0, x1) in blocks
+    int parent;
+  };
+  std::vector<Run> runs_;
+  std::vector<int> run_component_;
+  std::vector<int> scratch_index_;
+  std::vector<int> scratch_merge_;
+  std::vector<int> scratch_renumber_;
+  std::vector<Component> components_;
+  std::vector<PixelBox> boxes_;
+  std::vector<uint16_t> pixel_labels_;
+  std::vector<int> order_;
+
   // Scratch reused across frames so the hot path does not allocate.
   std::vector<uint8_t> padded_row_;
-  std::vector<uint8_t> raw_ring_;      // (2r + 1) rows of |difference|
-  std::vector<uint16_t> ring_;         // (2r + 1) horizontally filtered rows
+  std::vector<uint8_t> raw_ring_;  // (2r + 1) rows of |difference|
+  std::vector<uint16_t> ring_;     // (2r + 1) horizontally filtered rows
   std::vector<uint16_t> filtered_row_;
+  std::vector<uint8_t> mask_row_;
   std::vector<uint16_t> column_count16_;
   std::vector<uint32_t> column_mass32_;
   std::vector<int32_t> column_count_;
@@ -75,14 +135,14 @@ class CameraMotion {
   std::vector<float> row_mass_;
 };
 
-// Sub-pixel extremities of a profile.  count[i] is the number of moving pixels
-// in column (row) i, mass[i] the sum of their filtered differences.  Returns
-// false when no entry reaches min_pixels.  first/last are the integer
-// extremities, lo/hi the refined edges in [i, i + 1) coordinates.
 // The filter's radius and its weights quantised to the given sum.
 int filter_radius(double sigma);
 std::vector<uint16_t> filter_weights(double sigma, int sum);
 
+// Sub-pixel extremities of a profile.  count[i] is the number of moving pixels
+// in column (row) i, mass[i] the sum of their filtered differences.  Returns
+// false when no entry reaches min_pixels.  first/last are the integer
+// extremities, lo/hi the refined edges in [i, i + 1) coordinates.
 bool profile_extremities(const int32_t *count, const float *mass, int n,
                          int min_pixels, int search_radius, int &first,
                          int &last, double &lo, double &hi);

@@ -3,6 +3,7 @@ reldisp_core_sources = files(
   'canvas.cpp',
   'scene.cpp',
   'camera-motion.cpp',
+  'objects.cpp',
   'motion-kernels.cpp',
   'motion-kernels-baseline.cpp',
 )

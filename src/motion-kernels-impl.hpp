@@ -6,31 +6,91 @@
 
 #include "motion-kernels.hpp"
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace reldisp {
 namespace kernels {
 namespace RELDISP_KERNELS_VARIANT {
 
-void difference_and_store(const uint8_t *__restrict cur,
-                          uint8_t *__restrict ref, uint16_t gain_q8,
-                          uint8_t *__restrict diff, int width) {
+namespace {
+
+// kernels::scaled() spelled out: an inline function used here would be
+// emitted with AVX2 instructions in the AVX2 build, and the linker may then
+// hand that copy to the baseline code too.
+inline uint8_t compensated_difference(uint8_t a, uint8_t reference,
+                                      uint16_t gain_q8) {
+  uint32_t b = (static_cast<uint32_t>(reference) * gain_q8 + 128) >> 8;
+  b = b > 255 ? 255 : b;
+  return static_cast<uint8_t>(a > b ? a - b : b - a);
+}
+
+}  // namespace
+
+void difference_copy_and_sum(const uint8_t *__restrict cur,
+                             const uint8_t *__restrict ref, uint16_t gain_q8,
+                             uint8_t *__restrict copy,
+                             uint32_t *__restrict sums, int width) {
+  int x = 0;
+#if defined(__AVX2__)
+  if (gain_q8 == 256) {
+    // Byte pairs, then quads, summed in place: lane i of the result holds
+    // bytes 4i .. 4i + 3, so no shuffle is needed.
+    const __m256i ones8 = _mm256_set1_epi8(1);
+    const __m256i ones16 = _mm256_set1_epi16(1);
+    for (; x + 32 <= width; x += 32) {
+      const __m256i a =
+          _mm256_loadu_si256(reinterpret_cast<const __m256i *>(cur + x));
+      const __m256i b =
+          _mm256_loadu_si256(reinterpret_cast<const __m256i *>(ref + x));
+      _mm256_storeu_si256(reinterpret_cast<__m256i *>(copy + x), a);
+      const __m256i d =
+          _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
+      const __m256i quads =
+          _mm256_madd_epi16(_mm256_maddubs_epi16(d, ones8), ones16);
+      __m256i *s = reinterpret_cast<__m256i *>(sums + x / 4);
+      _mm256_storeu_si256(s, _mm256_add_epi32(_mm256_loadu_si256(s), quads));
+    }
+  }
+#endif
+  if (gain_q8 == 256) {
+    for (; x + 4 <= width; x += 4) {
+      uint32_t s = 0;
+      for (int k = 0; k < 4; k++) {
+        const uint8_t a = cur[x + k], b = ref[x + k];
+        s += a > b ? a - b : b - a;
+        copy[x + k] = a;
+      }
+      sums[x / 4] += s;
+    }
+  } else {
+    for (; x + 4 <= width; x += 4) {
+      uint32_t s = 0;
+      for (int k = 0; k < 4; k++) {
+        s += compensated_difference(cur[x + k], ref[x + k], gain_q8);
+        copy[x + k] = cur[x + k];
+      }
+      sums[x / 4] += s;
+    }
+  }
+  for (; x < width; x++) {
+    sums[x / 4] += compensated_difference(cur[x], ref[x], gain_q8);
+    copy[x] = cur[x];
+  }
+}
+
+void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,
+                uint16_t gain_q8, uint8_t *__restrict diff, int width) {
   if (gain_q8 == 256) {
     for (int x = 0; x < width; x++) {
       const uint8_t a = cur[x], b = ref[x];
       diff[x] = a > b ? a - b : b - a;
-      ref[x] = a;
     }
     return;
   }
-  // kernels::scaled() spelled out: an inline function used here would be
-  // emitted with AVX2 instructions in the AVX2 build, and the linker may
-  // then hand that copy to the baseline code too.
-  for (int x = 0; x < width; x++) {
-    const uint8_t a = cur[x];
-    uint32_t b = (static_cast<uint32_t>(ref[x]) * gain_q8 + 128) >> 8;
-    b = b > 255 ? 255 : b;
-    diff[x] = static_cast<uint8_t>(a > b ? a - b : b - a);
-    ref[x] = a;
-  }
+  for (int x = 0; x < width; x++)
+    diff[x] = compensated_difference(cur[x], ref[x], gain_q8);
 }
 
 namespace {
@@ -39,8 +99,8 @@ namespace {
 // symmetry halves the multiplies.
 template <int R>
 void filter_row_fixed(const uint8_t *__restrict padded,
-                                     const uint16_t *__restrict weights,
-                                     int width, uint16_t *__restrict out) {
+                      const uint16_t *__restrict weights, int width,
+                      uint16_t *__restrict out) {
   uint16_t w[R + 1];
   for (int k = 0; k <= R; k++) w[k] = weights[R + k];
   for (int x = 0; x < width; x++) {
@@ -54,8 +114,8 @@ void filter_row_fixed(const uint8_t *__restrict padded,
 
 template <int R>
 void filter_column_fixed(const uint16_t *const *rows,
-                                        const uint16_t *__restrict weights,
-                                        int width, uint16_t *__restrict out) {
+                         const uint16_t *__restrict weights, int width,
+                         uint16_t *__restrict out) {
   uint16_t w[R + 1];
   const uint16_t *above[R + 1], *below[R + 1];
   for (int k = 0; k <= R; k++) {
@@ -117,8 +177,7 @@ void filter_column(const uint16_t *const *rows,
   }
   const uint16_t *first = rows[0];
   const uint16_t w0 = weights[0];
-  for (int x = 0; x < width; x++)
-    out[x] = static_cast<uint16_t>(w0 * first[x]);
+  for (int x = 0; x < width; x++) out[x] = static_cast<uint16_t>(w0 * first[x]);
   for (int k = 1; k < taps; k++) {
     const uint16_t w = weights[k];
     if (!w) continue;
@@ -132,8 +191,8 @@ int threshold_and_project(const uint16_t *__restrict filtered,
                           const uint8_t *__restrict raw, int width,
                           uint16_t threshold, uint8_t raw_minimum,
                           uint16_t *__restrict column_count,
-                          uint32_t *__restrict column_mass,
-                          uint32_t *row_mass, uint8_t *__restrict mask) {
+                          uint32_t *__restrict column_mass, uint32_t *row_mass,
+                          uint8_t *__restrict mask) {
   uint32_t count = 0, mass = 0;
   for (int x = 0; x < width; x++) {
     const uint16_t v = filtered[x];

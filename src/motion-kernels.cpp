@@ -8,16 +8,17 @@
 namespace reldisp {
 namespace kernels {
 
-#define RELDISP_DECLARE_VARIANT(ns)                                          \
-  namespace ns {                                                             \
-  void difference_and_store(const uint8_t *, uint8_t *, uint16_t, uint8_t *, \
-                            int);                                            \
-  void filter_row(const uint8_t *, const uint16_t *, int, int, uint16_t *);  \
-  void filter_column(const uint16_t *const *, const uint16_t *, int, int,    \
-                     uint16_t *);                                            \
-  int threshold_and_project(const uint16_t *, const uint8_t *, int,          \
-                            uint16_t, uint8_t, uint16_t *, uint32_t *,       \
-                            uint32_t *, uint8_t *);                          \
+#define RELDISP_DECLARE_VARIANT(ns)                                            \
+  namespace ns {                                                               \
+  void difference_copy_and_sum(const uint8_t *, const uint8_t *, uint16_t,     \
+                               uint8_t *, uint32_t *, int);                    \
+  void difference(const uint8_t *, const uint8_t *, uint16_t, uint8_t *, int); \
+  void filter_row(const uint8_t *, const uint16_t *, int, int, uint16_t *);    \
+  void filter_column(const uint16_t *const *, const uint16_t *, int, int,      \
+                     uint16_t *);                                              \
+  int threshold_and_project(const uint16_t *, const uint8_t *, int, uint16_t,  \
+                            uint8_t, uint16_t *, uint32_t *, uint32_t *,       \
+                            uint8_t *);                                        \
   }
 
 RELDISP_DECLARE_VARIANT(baseline)
@@ -42,9 +43,16 @@ bool use_avx2() {
 #define RELDISP_DISPATCH(call) (baseline::call)
 #endif
 
-void difference_and_store(const uint8_t *cur, uint8_t *ref, uint16_t gain_q8,
-                          uint8_t *diff, int width) {
-  RELDISP_DISPATCH(difference_and_store(cur, ref, gain_q8, diff, width));
+void difference_copy_and_sum(const uint8_t *cur, const uint8_t *ref,
+                             uint16_t gain_q8, uint8_t *copy, uint32_t *sums,
+                             int width) {
+  RELDISP_DISPATCH(
+      difference_copy_and_sum(cur, ref, gain_q8, copy, sums, width));
+}
+
+void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,
+                uint8_t *diff, int width) {
+  RELDISP_DISPATCH(difference(cur, ref, gain_q8, diff, width));
 }
 
 void filter_row(const uint8_t *padded, const uint16_t *weights, int taps,
@@ -61,10 +69,9 @@ int threshold_and_project(const uint16_t *filtered, const uint8_t *raw,
                           int width, uint16_t threshold, uint8_t raw_minimum,
                           uint16_t *column_count, uint32_t *column_mass,
                           uint32_t *row_mass, uint8_t *mask) {
-  return RELDISP_DISPATCH(threshold_and_project(filtered, raw, width,
-                                                threshold, raw_minimum,
-                                                column_count, column_mass,
-                                                row_mass, mask));
+  return RELDISP_DISPATCH(threshold_and_project(filtered, raw, width, threshold,
+                                                raw_minimum, column_count,
+                                                column_mass, row_mass, mask));
 }
 
 }  // namespace kernels

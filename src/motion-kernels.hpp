@@ -23,9 +23,15 @@ inline int scaled(uint8_t value, uint16_t gain_q8) {
   return v > 255 ? 255 : v;
 }
 
-// diff[x] = |cur[x] - ref[x] * gain|, then ref[x] = cur[x].
-void difference_and_store(const uint8_t *cur, uint8_t *ref, uint16_t gain_q8,
-                          uint8_t *diff, int width);
+// d = |cur[x] - ref[x] * gain| is added to sums[x / 4], and copy[x] =
+// cur[x]: the coarse pass, at about the cost of copying the row.
+void difference_copy_and_sum(const uint8_t *cur, const uint8_t *ref,
+                             uint16_t gain_q8, uint8_t *copy, uint32_t *sums,
+                             int width);
+
+// diff[x] = |cur[x] - ref[x] * gain|.
+void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,
+                uint8_t *diff, int width);
 
 // out[x] = (sum_k weights[k] * padded[x + k] + 32) >> 6: 1/4 grey levels.
 void filter_row(const uint8_t *padded, const uint16_t *weights, int taps,

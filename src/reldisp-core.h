@@ -29,9 +29,12 @@ extern "C" {
  * absurd rather than risking an allocation failure half-way through. */
 #define RELDISP_MAX_FRAME_SIDE 16384
 
-/* Result arrays are sized for several moving objects per frame; the
- * extremity method fills the first entry. */
+/* The most objects reported per frame (see ReldispParams.max_objects). */
 #define RELDISP_MAX_OBJECTS 16
+
+/* The most separate moving regions measured per camera and frame; beyond it
+ * the largest are kept. */
+#define RELDISP_MAX_REGIONS 16
 
 typedef enum
 {
@@ -41,7 +44,10 @@ typedef enum
   RELDISP_ERROR_SIZE_MISMATCH,
   RELDISP_ERROR_INVALID_PARAMS,
   RELDISP_ERROR_NO_MEMORY,
-  RELDISP_ERROR_INTERNAL
+  RELDISP_ERROR_INTERNAL,
+  /* The call needs something the analyzer has not seen yet (calibrating
+   * with no object in view). */
+  RELDISP_ERROR_NOT_READY
 } ReldispStatus;
 
 typedef enum
@@ -104,6 +110,33 @@ typedef struct
   double disparity_offset;
   /* A larger jump between consecutive timestamps resets the motion state. */
   int64_t max_frame_gap_ns;
+
+  /* Several objects: a moving region needs at least min_area moving pixels
+   * (smaller specks are dropped); regions closer than merge_distance px are
+   * one region (the parts of one mover); at most max_objects objects
+   * (1..RELDISP_MAX_OBJECTS) are reported, nearest first. */
+  int min_area;
+  int merge_distance;
+  int max_objects;
+  /* Boolean, default on.  Off = the paper's method: all of a camera's motion
+   * is one object, its extremities the whole picture's. */
+  int separate_objects;
+  /* A pair of regions is one object only when the left-most disparity lies
+   * within [min_disparity, max_disparity] px after disparity_offset;
+   * max_disparity 0 = half the frame width. */
+  double min_disparity;
+  double max_disparity;
+  /* The left camera's picture lies this many px lower than the right's
+   * (left minus right); matching and the vertical checks allow for it. */
+  double vertical_offset;
+  /* f * B in px * metres, so that distance = distance_scale / (disparity +
+   * disparity_offset); 0 = from baseline and hfov.  Set by calibration. */
+  double distance_scale;
+  /* Temporal smoothing of each object's disparity, a One-Euro filter timed
+   * by the timestamps: its time constant at rest in seconds (0 = off), and
+   * how fast it opens up with speed (its beta, per px/s). */
+  double smoothing;
+  double smoothing_beta;
 } ReldispParams;
 
 typedef struct
@@ -132,10 +165,34 @@ typedef struct
   int brightness_change;
 } ReldispCameraMotion;
 
+/* One separate moving region of one camera's picture. */
 typedef struct
 {
+  double x0, y0, x1, y1;        /* as in ReldispCameraMotion */
+  uint32_t moving_pixels;
+  int left_at_border;
+  int right_at_border;
+  int top_at_border;
+  int bottom_at_border;
+  /* Index in ReldispResult.objects of the object it belongs to (one object
+   * may have several neighbouring regions, the pieces of one mover); -1 when
+   * no region of the other camera matched it (it is not paired by force) or
+   * its object is beyond max_objects. */
+  int object;
+} ReldispRegion;
+
+typedef struct
+{
+  /* Stable while the object is tracked from frame to frame: 1, 2, ... */
+  uint32_t id;
+  /* Frames this id has been seen in, this one included. */
+  uint32_t age;
   int valid;                    /* boolean: at least one conjugate pair is valid */
-  double disparity;             /* mean of the valid pairs, px */
+  /* The mean of the valid pairs, px; smoothed over time when
+   * ReldispParams.smoothing is set, raw_disparity otherwise. */
+  double disparity;
+  double raw_disparity;         /* this frame's mean of the valid pairs, px */
+  int smoothed;                 /* boolean: disparity went through the filter */
   int leftmost_valid;
   int rightmost_valid;
   double leftmost_disparity;    /* left camera x0 - right camera x0, px */
@@ -149,9 +206,33 @@ typedef struct
   /* Left camera minus right camera, mean of the top and bottom extremity
    * differences that are not at a border (px). */
   double vertical_offset;
+  /* The object's region in each camera (boxes, borders, moving pixels; the
+   * camera-wide fields as in ReldispResult.cameras). */
   ReldispCameraMotion left;
   ReldispCameraMotion right;
+  /* Its first region in ReldispResult.regions[LEFT] and [RIGHT]. */
+  int left_region;
+  int right_region;
 } ReldispObject;
+
+/* Running estimates of how the two cameras are mounted, from the objects
+ * measured so far, so that a user can straighten them. */
+typedef struct
+{
+  /* The left picture lies this many px lower than the right one (median of
+   * matched objects' top and bottom edges); known after 8 samples. */
+  int vertical_offset_known;
+  double vertical_offset;
+  uint32_t vertical_offset_samples;
+  /* The disparity an object at infinity shows (px, negative when the
+   * cameras toe in): the intercept of disparity against the apparent height
+   * of tracked movers, which is proportional to 1 / distance too.  Known
+   * once a mover has been followed over enough of a range of distances.
+   * -toe_in_disparity is what disparity_offset should be. */
+  int toe_in_known;
+  double toe_in_disparity;
+  uint32_t toe_in_samples;
+} ReldispAlignment;
 
 typedef struct
 {
@@ -164,7 +245,24 @@ typedef struct
   /* Objects seen by both cameras; nearest valid first. */
   uint32_t n_objects;
   ReldispObject objects[RELDISP_MAX_OBJECTS];
+  /* Each camera's moving regions, left to right, matched or not. */
+  uint32_t n_regions[2];
+  ReldispRegion regions[2][RELDISP_MAX_REGIONS];
+  ReldispAlignment alignment;
 } ReldispResult;
+
+/* What a calibration solved (see reldisp_analyzer_calibrate()). */
+typedef struct
+{
+  double distance;              /* metres, as given */
+  double disparity;             /* the nearest object's disparity it used (its
+                                 * median over the last 15 frames) */
+  int solved_scale;             /* boolean: distance_scale was solved */
+  int solved_offset;            /* boolean: disparity_offset was solved */
+  double distance_scale;        /* the analyzer's values now */
+  double disparity_offset;
+  uint32_t points;              /* calibration distances used, 1 or 2 */
+} ReldispCalibration;
 
 typedef struct _ReldispAnalyzer ReldispAnalyzer;
 
@@ -210,14 +308,27 @@ RELDISP_CORE_API ReldispStatus reldisp_analyzer_process_with_masks
     int left_mask_stride, uint8_t * right_mask, int right_mask_stride,
     ReldispResult * result);
 
+/* One-point calibration: the nearest valid object of the last analysed
+ * frame is at distance metres (its median disparity over the last half
+ * second, 15 frames, is used).  With baseline and hfov unknown (and no
+ * distance_scale yet) it solves distance_scale; with them known, it solves
+ * disparity_offset; after an earlier call at a clearly different distance
+ * (10 % or more) it solves both from the two points.  The solved values
+ * become the analyzer's parameters (reldisp_analyzer_get_params()) and go
+ * to *calibration.  RELDISP_ERROR_NOT_READY when there is no valid object,
+ * RELDISP_ERROR_INVALID_ARGUMENT for a distance that is not positive or a
+ * solution that is not (the points contradict each other). */
+RELDISP_CORE_API ReldispStatus reldisp_analyzer_calibrate (ReldispAnalyzer *
+    analyzer, double distance, ReldispCalibration * calibration);
+
 /* The message of the last failed call on this analyzer ("" after success). */
 RELDISP_CORE_API const char *reldisp_analyzer_last_error (const
     ReldispAnalyzer * analyzer);
 
 /* The relative and metric distances of a disparity (px) in a frame of the
  * given width, as the analyzer computes them.  Returns whether the metric
- * distance is known (baseline and hfov set); values are +inf when the
- * corrected disparity is not positive. */
+ * distance is known (distance_scale, or baseline and hfov, set); values are
+ * +inf when the corrected disparity is not positive. */
 RELDISP_CORE_API int reldisp_distance_from_disparity (const ReldispParams *
     params, int width, double disparity, double *relative_distance,
     double *distance);

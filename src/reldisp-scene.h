@@ -27,7 +27,10 @@ typedef enum
   /* Stands at a fixed distance waving one arm (third). */
   RELDISP_SCENARIO_STAND,
   /* Two figures at different depths moving independently. */
-  RELDISP_SCENARIO_TWO
+  RELDISP_SCENARIO_TWO,
+  /* Two figures at 1.6 m and 3.2 m walking sideways in opposite
+   * directions: the far one passes behind the near one. */
+  RELDISP_SCENARIO_CROSS
 } ReldispScenario;
 
 #define RELDISP_SCENE_MAX_FIGURES 2

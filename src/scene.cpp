@@ -43,8 +43,7 @@ double unit(uint64_t h) { return (h >> 11) * (1.0 / 9007199254740992.0); }
 // A tiling value-noise texture, generated once, sampled bilinearly.
 class Texture {
  public:
-  Texture(uint32_t seed, int size, double mean, double contrast,
-          double stripes)
+  Texture(uint32_t seed, int size, double mean, double contrast, double stripes)
       : size_(size), texels_(static_cast<size_t>(size) * size) {
     std::vector<double> acc(texels_.size(), 0.0);
     double amplitude = 1.0, total = 0.0;
@@ -88,7 +87,8 @@ class Texture {
   double at(double u, double v) const {
     const double fu = std::floor(u), fv = std::floor(v);
     const double du = u - fu, dv = v - fv;
-    const int x0 = wrap(static_cast<long>(fu)), y0 = wrap(static_cast<long>(fv));
+    const int x0 = wrap(static_cast<long>(fu)),
+              y0 = wrap(static_cast<long>(fv));
     const int x1 = wrap(x0 + 1L), y1 = wrap(y0 + 1L);
     const double a = texel(x0, y0), b = texel(x1, y0);
     const double c = texel(x0, y1), d = texel(x1, y1);
@@ -112,8 +112,8 @@ struct Vec3 {
 };
 
 struct Figure {
-  double x, z;        // centre on the floor, metres
-  double yaw;         // rotation of the figure's plane about the vertical
+  double x, z;          // centre on the floor, metres
+  double yaw;           // rotation of the figure's plane about the vertical
   double arm_angle[2];  // outward from hanging, [0] the -s arm, [1] the +s arm
 };
 
@@ -132,8 +132,8 @@ struct Camera {
   double cx, cy;
 };
 
-bool in_capsule(double s, double y, double ax, double ay, double bx,
-                double by, double r) {
+bool in_capsule(double s, double y, double ax, double ay, double bx, double by,
+                double r) {
   const double vx = bx - ax, vy = by - ay;
   const double len2 = vx * vx + vy * vy;
   double k = ((s - ax) * vx + (y - ay) * vy) / len2;
@@ -173,8 +173,7 @@ int body_part(const FigureGeometry &g, double s, double y) {
   }
   if (std::fabs(s) <= kTorsoHalfWidth && y >= 0.85 && y <= 1.45) return 2;
   if (std::fabs(s) <= 0.05 && y > 1.45 && y <= 1.52) return 2;
-  if (y >= 0.0 && y < 0.86 && std::fabs(std::fabs(s) - 0.08) <= 0.06)
-    return 1;
+  if (y >= 0.0 && y < 0.86 && std::fabs(std::fabs(s) - 0.08) <= 0.06) return 1;
   return 0;
 }
 
@@ -207,8 +206,8 @@ int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
     }
     case RELDISP_SCENARIO_ROTATE: {
       const double hang = (12 + 4 * std::sin(2 * kPi * 1.1 * t)) * kDeg;
-      out[0] = {0.0, 1.0, 50 * kDeg * std::sin(2 * kPi * t / 4.0),
-                {hang, hang}};
+      out[0] = {
+          0.0, 1.0, 50 * kDeg * std::sin(2 * kPi * t / 4.0), {hang, hang}};
       return 1;
     }
     case RELDISP_SCENARIO_STAND: {
@@ -219,10 +218,25 @@ int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
     case RELDISP_SCENARIO_TWO: {
       const double a = (10 + 10 * std::sin(2 * kPi * 1.1 * t)) * kDeg;
       const double b = (15 + 10 * std::sin(2 * kPi * 0.8 * t + 2)) * kDeg;
-      out[0] = {-0.35 + 0.15 * std::sin(2 * kPi * 0.2 * t),
-                1.3 + 0.3 * std::sin(2 * kPi * t / 5.0), 0.0, {a, a}};
-      out[1] = {0.5 + 0.1 * std::sin(2 * kPi * 0.15 * t + 1),
-                2.6 + 0.4 * std::sin(2 * kPi * t / 7.0 + 1), 0.0, {b, b}};
+      // Apart in the picture, so that each can be measured on its own.
+      out[0] = {-0.45 + 0.12 * std::sin(2 * kPi * 0.2 * t),
+                1.8 + 0.3 * std::sin(2 * kPi * t / 5.0),
+                0.0,
+                {a, a}};
+      out[1] = {0.75 + 0.1 * std::sin(2 * kPi * 0.15 * t + 1),
+                3.2 + 0.4 * std::sin(2 * kPi * t / 7.0 + 1),
+                0.0,
+                {b, b}};
+      return 2;
+    }
+    case RELDISP_SCENARIO_CROSS: {
+      // Walking sideways in opposite directions, the far one passing behind
+      // the near one twice per 8 s period.
+      const double a = (12 + 8 * std::sin(2 * kPi * 1.2 * t)) * kDeg;
+      const double b = (12 + 8 * std::sin(2 * kPi * 0.9 * t + 1)) * kDeg;
+      const double s = 2 * triangle(t / 8.0) - 1;
+      out[0] = {-0.7 * s, 1.6, 0.0, {a, a}};
+      out[1] = {1.2 * s, 3.2, 0.0, {b, b}};
       return 2;
     }
   }
@@ -289,8 +303,7 @@ Sample cast(const _ReldispScene &scene, const Camera &cam,
     const Vec3 normal{-g.sin_yaw, 0.0, g.cos_yaw};
     const double denom = normal.x * dir.x + normal.z * dir.z;
     if (std::fabs(denom) < 1e-9) continue;
-    const double k =
-        (normal.x * (f.x - o.x) + normal.z * (f.z - o.z)) / denom;
+    const double k = (normal.x * (f.x - o.x) + normal.z * (f.z - o.z)) / denom;
     if (k <= 0 || k >= nearest) continue;
     const Vec3 p{o.x + k * dir.x, o.y + k * dir.y, o.z + k * dir.z};
     const double s = (p.x - f.x) * g.cos_yaw + (p.z - f.z) * g.sin_yaw;
@@ -330,13 +343,17 @@ const char *check_params(const ReldispSceneParams &p) {
   // Read as an int: a C caller may store any value in the enum field.
   int scenario;
   std::memcpy(&scenario, &p.scenario, sizeof(scenario));
-  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_TWO)
+  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_CROSS)
     return "unknown scenario";
-  if (!(p.baseline > 0 && p.baseline <= 10)) return "baseline must be in (0, 10] m";
+  if (!(p.baseline > 0 && p.baseline <= 10))
+    return "baseline must be in (0, 10] m";
   if (!(p.hfov > 0 && p.hfov <= 170)) return "hfov must be in (0, 170] degrees";
-  if (!(std::fabs(p.convergence) <= 30)) return "convergence must be within 30 degrees";
-  if (!(std::fabs(p.vertical_shift) <= 1000)) return "vertical_shift must be within 1000 px";
-  if (!(p.distance >= 0.3 && p.distance <= 5.5)) return "distance must be in [0.3, 5.5] m";
+  if (!(std::fabs(p.convergence) <= 30))
+    return "convergence must be within 30 degrees";
+  if (!(std::fabs(p.vertical_shift) <= 1000))
+    return "vertical_shift must be within 1000 px";
+  if (!(p.distance >= 0.3 && p.distance <= 5.5))
+    return "distance must be in [0.3, 5.5] m";
   if (!(p.noise >= 0 && p.noise <= 100)) return "noise must be in [0, 100]";
   if (!(p.flicker >= 0 && p.flicker <= 1)) return "flicker must be in [0, 1]";
   return nullptr;
@@ -490,16 +507,18 @@ ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
     std::vector<std::array<double, 2>> outline;
     for (int k = 0; k < 48; k++) {
       const double a = 2 * kPi * k / 48;
-      outline.push_back({kHeadRadius * std::cos(a),
-                         kHeadY + kHeadRadius * std::sin(a)});
+      outline.push_back(
+          {kHeadRadius * std::cos(a), kHeadY + kHeadRadius * std::sin(a)});
     }
     for (int side = 0; side < 2; side++) {
       double ax, ay, bx, by;
       arm_ends(f, side, ax, ay, bx, by);
       for (int k = 0; k < 48; k++) {
         const double a = 2 * kPi * k / 48;
-        outline.push_back({ax + kArmRadius * std::cos(a), ay + kArmRadius * std::sin(a)});
-        outline.push_back({bx + kArmRadius * std::cos(a), by + kArmRadius * std::sin(a)});
+        outline.push_back(
+            {ax + kArmRadius * std::cos(a), ay + kArmRadius * std::sin(a)});
+        outline.push_back(
+            {bx + kArmRadius * std::cos(a), by + kArmRadius * std::sin(a)});
       }
     }
     // Straight edges are sampled along their length: a silhouette cut by

@@ -18,12 +18,12 @@ WIDTH, HEIGHT = 640, 480
 FOCAL = (WIDTH / 2) / __import__("math").tan(__import__("math").radians(HFOV / 2))
 
 
-def run_scenario(scenario, frames, src_extra=""):
+def run_scenario(scenario, frames, src_extra="", reldisp_extra=""):
     Gst.init(None)
     return demo.collect(demo.SYNTHETIC.format(
         scenario=scenario, frames=frames, width=WIDTH, height=HEIGHT,
         baseline=BASELINE, hfov=HFOV, src_extra=src_extra,
-        reldisp_extra="") + "fakesink")
+        reldisp_extra=reldisp_extra) + "fakesink")
 
 
 def output_path(name):

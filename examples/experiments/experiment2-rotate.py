@@ -12,7 +12,9 @@ from common import dominant_period, output_path, pyplot, run_scenario, demo
 
 
 def main():
-    rows = run_scenario("rotate", 480)
+    # The whole figure's extremities, as in the paper: its two turning
+    # shoulders would otherwise be measured as separate objects.
+    rows = run_scenario("rotate", 480, reldisp_extra="separate-objects=false")
     both = [r for r in rows if r["leftmost_valid"] and r["rightmost_valid"]]
     t = np.array([r["time_s"] for r in both])
     left = np.array([r["leftmost_disparity"] for r in both])

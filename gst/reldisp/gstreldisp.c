@@ -116,6 +116,16 @@ GST_DEBUG_CATEGORY_STATIC (gst_reldisp_debug);
 #define DEFAULT_ANNOTATE TRUE
 #define DEFAULT_POST_MESSAGES TRUE
 #define DEFAULT_MESSAGE_INTERVAL 0
+#define DEFAULT_SEPARATE_OBJECTS TRUE
+#define DEFAULT_MAX_OBJECTS 8
+#define DEFAULT_MIN_AREA 24
+#define DEFAULT_MERGE_DISTANCE 16
+#define DEFAULT_MIN_DISPARITY -32.0
+#define DEFAULT_MAX_DISPARITY 0.0
+#define DEFAULT_VERTICAL_OFFSET 0.0
+#define DEFAULT_DISTANCE_SCALE 0.0
+#define DEFAULT_SMOOTHING 0.0
+#define DEFAULT_SMOOTHING_BETA 0.02
 
 #define MAX_HFOV 179.0
 
@@ -135,6 +145,16 @@ enum
   PROP_ANNOTATE,
   PROP_POST_MESSAGES,
   PROP_MESSAGE_INTERVAL,
+  PROP_SEPARATE_OBJECTS,
+  PROP_MAX_OBJECTS,
+  PROP_MIN_AREA,
+  PROP_MERGE_DISTANCE,
+  PROP_MIN_DISPARITY,
+  PROP_MAX_DISPARITY,
+  PROP_VERTICAL_OFFSET,
+  PROP_DISTANCE_SCALE,
+  PROP_SMOOTHING,
+  PROP_SMOOTHING_BETA,
 };
 
 #define ANALYSIS_FORMATS "{ GRAY8, I420, YV12, NV12, NV21, Y42B, Y444, " \
@@ -171,6 +191,16 @@ typedef struct
   gboolean annotate;
   gboolean post_messages;
   guint64 message_interval;
+  gboolean separate_objects;
+  guint max_objects;
+  guint min_area;
+  guint merge_distance;
+  gdouble min_disparity;
+  gdouble max_disparity;
+  gdouble vertical_offset;
+  gdouble distance_scale;
+  gdouble smoothing;
+  gdouble smoothing_beta;
 } GstRelDispSettings;
 
 /* Sums over a message interval. */
@@ -221,7 +251,18 @@ struct _GstRelDisp
   GstRelDispSettings settings;
 
   GstRelDispState state;
+  /* Held while the analyzer is used, created or freed: the calibrate
+   * signal reaches it from an application thread. */
+  GMutex analyzer_lock;
 };
+
+enum
+{
+  SIGNAL_CALIBRATE,
+  LAST_SIGNAL
+};
+
+static guint gst_reldisp_signals[LAST_SIGNAL];
 
 #define gst_reldisp_parent_class parent_class
 G_DEFINE_TYPE_WITH_CODE (GstRelDisp, gst_reldisp, GST_TYPE_VIDEO_AGGREGATOR,
@@ -267,6 +308,7 @@ static GstCaps *gst_reldisp_update_caps (GstVideoAggregator * vagg,
     GstCaps * caps);
 static GstFlowReturn gst_reldisp_aggregate_frames (GstVideoAggregator * vagg,
     GstBuffer * outbuf);
+static gboolean gst_reldisp_calibrate (GstRelDisp * self, gdouble distance);
 
 static void
 gst_reldisp_class_init (GstRelDispClass * klass)
@@ -446,6 +488,169 @@ gst_reldisp_class_init (GstRelDispClass * klass)
           G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
           G_PARAM_STATIC_STRINGS));
 
+  /**
+   * GstRelDisp:separate-objects:
+   *
+   * Split each camera's motion into separate moving regions, pair them
+   * across the cameras and follow each object.  Off, all of a camera's
+   * motion is one object, as in the paper.
+   */
+  g_object_class_install_property (gobject_class, PROP_SEPARATE_OBJECTS,
+      g_param_spec_boolean ("separate-objects", "Separate objects",
+          "Measure each moving object on its own (off: all motion is one "
+          "object, as in the paper)", DEFAULT_SEPARATE_OBJECTS,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:max-objects:
+   *
+   * The most objects reported per frame, nearest first.
+   */
+  g_object_class_install_property (gobject_class, PROP_MAX_OBJECTS,
+      g_param_spec_uint ("max-objects", "Maximum objects",
+          "The most objects reported per frame, nearest first", 1,
+          RELDISP_MAX_OBJECTS, DEFAULT_MAX_OBJECTS,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:min-area:
+   *
+   * A moving region needs at least this many moving pixels; smaller specks
+   * (noise, a leaf) are dropped.
+   */
+  g_object_class_install_property (gobject_class, PROP_MIN_AREA,
+      g_param_spec_uint ("min-area", "Minimum area",
+          "Moving pixels a region needs to count as an object", 1,
+          1 << 24, DEFAULT_MIN_AREA,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:merge-distance:
+   *
+   * Moving regions closer than this many pixels are one region (the parts
+   * of one mover).
+   */
+  g_object_class_install_property (gobject_class, PROP_MERGE_DISTANCE,
+      g_param_spec_uint ("merge-distance", "Merge distance",
+          "Pixels within which moving regions are joined into one", 0, 256,
+          DEFAULT_MERGE_DISTANCE,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:min-disparity:
+   *
+   * Two regions are paired only when their disparity (with
+   * #GstRelDisp:disparity-offset) is at least this; negative values allow
+   * for toed-in cameras.
+   */
+  g_object_class_install_property (gobject_class, PROP_MIN_DISPARITY,
+      g_param_spec_double ("min-disparity", "Minimum disparity",
+          "Smallest disparity (px) a pair of regions may have",
+          -RELDISP_MAX_FRAME_SIDE, RELDISP_MAX_FRAME_SIDE,
+          DEFAULT_MIN_DISPARITY,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:max-disparity:
+   *
+   * Two regions are paired only when their disparity is at most this
+   * (0 = half the frame width).
+   */
+  g_object_class_install_property (gobject_class, PROP_MAX_DISPARITY,
+      g_param_spec_double ("max-disparity", "Maximum disparity",
+          "Largest disparity (px) a pair of regions may have "
+          "(0 = half the frame width)", 0.0, RELDISP_MAX_FRAME_SIDE,
+          DEFAULT_MAX_DISPARITY,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:vertical-offset:
+   *
+   * How many pixels lower the left picture lies than the right one
+   * (misaligned cameras); pairing and the vertical checks allow for it.  The
+   * messages' `vertical-offset-estimate` is a value to put here.
+   */
+  g_object_class_install_property (gobject_class, PROP_VERTICAL_OFFSET,
+      g_param_spec_double ("vertical-offset", "Vertical offset",
+          "Pixels the left picture lies lower than the right one",
+          -RELDISP_MAX_FRAME_SIDE, RELDISP_MAX_FRAME_SIDE,
+          DEFAULT_VERTICAL_OFFSET,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:distance-scale:
+   *
+   * f * B in pixel-metres: distance = distance-scale / (disparity +
+   * disparity-offset).  0 takes it from #GstRelDisp:baseline and
+   * #GstRelDisp:hfov.  Set by #GstRelDisp::calibrate.
+   */
+  g_object_class_install_property (gobject_class, PROP_DISTANCE_SCALE,
+      g_param_spec_double ("distance-scale", "Distance scale",
+          "Focal length times baseline in pixel-metres (0 = from baseline "
+          "and hfov)", 0.0, 1e9, DEFAULT_DISTANCE_SCALE,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:smoothing:
+   *
+   * Smooths each object's disparity over time with a One-Euro filter: its
+   * time constant when the object is still, in seconds (0 = off).  The
+   * filter opens up as the disparity moves (#GstRelDisp:smoothing-beta),
+   * so that a moving object is followed without lag.  `raw-disparity`
+   * keeps the unsmoothed value.
+   */
+  g_object_class_install_property (gobject_class, PROP_SMOOTHING,
+      g_param_spec_double ("smoothing", "Smoothing",
+          "Time constant in seconds of the disparity smoothing at rest "
+          "(0 = off)", 0.0, 60.0, DEFAULT_SMOOTHING,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp:smoothing-beta:
+   *
+   * How fast the smoothing opens up with the speed of the disparity (Hz
+   * per px/s, the One-Euro filter's beta).
+   */
+  g_object_class_install_property (gobject_class, PROP_SMOOTHING_BETA,
+      g_param_spec_double ("smoothing-beta", "Smoothing beta",
+          "How much the smoothing follows a changing disparity", 0.0, 100.0,
+          DEFAULT_SMOOTHING_BETA,
+          G_PARAM_READWRITE | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE | G_PARAM_STATIC_STRINGS));
+
+  /**
+   * GstRelDisp::calibrate:
+   * @reldisp: the element
+   * @distance: the nearest object's true distance in metres
+   *
+   * One-point calibration on the nearest valid object of the last frame.
+   * With #GstRelDisp:baseline and #GstRelDisp:hfov unknown it solves
+   * #GstRelDisp:distance-scale; with them known it solves
+   * #GstRelDisp:disparity-offset (convergent cameras); a second call with
+   * the object at a clearly different distance solves both.  The solved
+   * properties are updated (notify) and a "reldisp-calibrated" element
+   * message is posted with `distance`, `disparity`, `distance-scale`,
+   * `disparity-offset`, `solved-scale`, `solved-offset` and `points`, so
+   * that the values can be saved.  On failure (no object in view, a
+   * distance that is not positive) a warning names the reason.
+   *
+   * Returns: whether the calibration was done
+   */
+  gst_reldisp_signals[SIGNAL_CALIBRATE] =
+      g_signal_new_class_handler ("calibrate", G_TYPE_FROM_CLASS (klass),
+      G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION,
+      G_CALLBACK (gst_reldisp_calibrate), NULL, NULL, NULL, G_TYPE_BOOLEAN, 1,
+      G_TYPE_DOUBLE);
+
   gst_element_class_add_static_pad_template_with_gtype (element_class,
       &sink_left_template, GST_TYPE_VIDEO_AGGREGATOR_CONVERT_PAD);
   gst_element_class_add_static_pad_template_with_gtype (element_class,
@@ -525,6 +730,17 @@ gst_reldisp_init (GstRelDisp * self)
   s->annotate = DEFAULT_ANNOTATE;
   s->post_messages = DEFAULT_POST_MESSAGES;
   s->message_interval = DEFAULT_MESSAGE_INTERVAL;
+  s->separate_objects = DEFAULT_SEPARATE_OBJECTS;
+  s->max_objects = DEFAULT_MAX_OBJECTS;
+  s->min_area = DEFAULT_MIN_AREA;
+  s->merge_distance = DEFAULT_MERGE_DISTANCE;
+  s->min_disparity = DEFAULT_MIN_DISPARITY;
+  s->max_disparity = DEFAULT_MAX_DISPARITY;
+  s->vertical_offset = DEFAULT_VERTICAL_OFFSET;
+  s->distance_scale = DEFAULT_DISTANCE_SCALE;
+  s->smoothing = DEFAULT_SMOOTHING;
+  s->smoothing_beta = DEFAULT_SMOOTHING_BETA;
+  g_mutex_init (&self->analyzer_lock);
 
   self->pads[RELDISP_CAMERA_LEFT] = add_always_pad (self, "sink_left");
   self->pads[RELDISP_CAMERA_RIGHT] = add_always_pad (self, "sink_right");
@@ -550,6 +766,7 @@ gst_reldisp_finalize (GObject * object)
   GstRelDisp *self = GST_RELDISP (object);
 
   free_state (&self->state);
+  g_mutex_clear (&self->analyzer_lock);
   G_OBJECT_CLASS (parent_class)->finalize (object);
 }
 
@@ -605,6 +822,36 @@ gst_reldisp_set_property (GObject * object, guint prop_id,
       break;
     case PROP_MESSAGE_INTERVAL:
       s->message_interval = g_value_get_uint64 (value);
+      break;
+    case PROP_SEPARATE_OBJECTS:
+      s->separate_objects = g_value_get_boolean (value);
+      break;
+    case PROP_MAX_OBJECTS:
+      s->max_objects = g_value_get_uint (value);
+      break;
+    case PROP_MIN_AREA:
+      s->min_area = g_value_get_uint (value);
+      break;
+    case PROP_MERGE_DISTANCE:
+      s->merge_distance = g_value_get_uint (value);
+      break;
+    case PROP_MIN_DISPARITY:
+      s->min_disparity = g_value_get_double (value);
+      break;
+    case PROP_MAX_DISPARITY:
+      s->max_disparity = g_value_get_double (value);
+      break;
+    case PROP_VERTICAL_OFFSET:
+      s->vertical_offset = g_value_get_double (value);
+      break;
+    case PROP_DISTANCE_SCALE:
+      s->distance_scale = g_value_get_double (value);
+      break;
+    case PROP_SMOOTHING:
+      s->smoothing = g_value_get_double (value);
+      break;
+    case PROP_SMOOTHING_BETA:
+      s->smoothing_beta = g_value_get_double (value);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -664,6 +911,36 @@ gst_reldisp_get_property (GObject * object, guint prop_id, GValue * value,
       break;
     case PROP_MESSAGE_INTERVAL:
       g_value_set_uint64 (value, s->message_interval);
+      break;
+    case PROP_SEPARATE_OBJECTS:
+      g_value_set_boolean (value, s->separate_objects);
+      break;
+    case PROP_MAX_OBJECTS:
+      g_value_set_uint (value, s->max_objects);
+      break;
+    case PROP_MIN_AREA:
+      g_value_set_uint (value, s->min_area);
+      break;
+    case PROP_MERGE_DISTANCE:
+      g_value_set_uint (value, s->merge_distance);
+      break;
+    case PROP_MIN_DISPARITY:
+      g_value_set_double (value, s->min_disparity);
+      break;
+    case PROP_MAX_DISPARITY:
+      g_value_set_double (value, s->max_disparity);
+      break;
+    case PROP_VERTICAL_OFFSET:
+      g_value_set_double (value, s->vertical_offset);
+      break;
+    case PROP_DISTANCE_SCALE:
+      g_value_set_double (value, s->distance_scale);
+      break;
+    case PROP_SMOOTHING:
+      g_value_set_double (value, s->smoothing);
+      break;
+    case PROP_SMOOTHING_BETA:
+      g_value_set_double (value, s->smoothing_beta);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -731,8 +1008,10 @@ gst_reldisp_start (GstAggregator * agg)
   GstRelDisp *self = GST_RELDISP (agg);
   const gchar *why = NULL;
 
+  g_mutex_lock (&self->analyzer_lock);
   free_state (&self->state);
   self->state.analyzer = reldisp_analyzer_new (NULL, &why);
+  g_mutex_unlock (&self->analyzer_lock);
   if (!self->state.analyzer) {
     GST_ELEMENT_ERROR (self, RESOURCE, FAILED,
         ("Could not create the disparity analyzer: %s", why),
@@ -749,7 +1028,9 @@ gst_reldisp_stop (GstAggregator * agg)
   GstRelDisp *self = GST_RELDISP (agg);
   gboolean ret = GST_AGGREGATOR_CLASS (parent_class)->stop (agg);
 
+  g_mutex_lock (&self->analyzer_lock);
   free_state (&self->state);
+  g_mutex_unlock (&self->analyzer_lock);
   return ret;
 }
 
@@ -759,7 +1040,9 @@ gst_reldisp_flush (GstAggregator * agg)
   GstRelDisp *self = GST_RELDISP (agg);
 
   /* No difference is ever taken across a flush (a seek). */
+  g_mutex_lock (&self->analyzer_lock);
   reset_stream_state (&self->state);
+  g_mutex_unlock (&self->analyzer_lock);
   return GST_AGGREGATOR_CLASS (parent_class)->flush (agg);
 }
 
@@ -1082,6 +1365,41 @@ typedef struct
   GstClockTime duration;
 } FrameTimes;
 
+/* An object's box in one camera, or the camera's whole motion when there is
+ * no object. */
+static const ReldispCameraMotion *
+box_of (const ReldispResult * result, const ReldispObject * o, gint camera)
+{
+  if (o)
+    return camera == RELDISP_CAMERA_LEFT ? &o->left : &o->right;
+  return &result->cameras[camera];
+}
+
+static GstStructure *
+structure_of_object (const ReldispObject * o, gboolean has_distance)
+{
+  GstStructure *s = gst_structure_new ("object",
+      "id", G_TYPE_UINT, o->id,
+      "age", G_TYPE_UINT, o->age,
+      "valid", G_TYPE_BOOLEAN, o->valid != 0,
+      "disparity", G_TYPE_DOUBLE, o->valid ? o->disparity : 0.0,
+      "raw-disparity", G_TYPE_DOUBLE, o->valid ? o->raw_disparity : 0.0,
+      "leftmost-valid", G_TYPE_BOOLEAN, o->leftmost_valid != 0,
+      "rightmost-valid", G_TYPE_BOOLEAN, o->rightmost_valid != 0,
+      "leftmost-disparity", G_TYPE_DOUBLE, o->leftmost_disparity,
+      "rightmost-disparity", G_TYPE_DOUBLE, o->rightmost_disparity,
+      "relative-distance", G_TYPE_DOUBLE,
+      o->valid ? o->relative_distance : INFINITY,
+      "vertical-offset", G_TYPE_DOUBLE, o->vertical_offset, NULL);
+
+  if (has_distance)
+    gst_structure_set (s, "distance", G_TYPE_DOUBLE,
+        o->valid ? o->distance : INFINITY, NULL);
+  set_box (s, "left-box", &o->left);
+  set_box (s, "right-box", &o->right);
+  return s;
+}
+
 /* The structure shared by the element message and the custom meta. */
 static GstStructure *
 structure_of_result (const ReldispResult * result, const FrameTimes * times,
@@ -1090,14 +1408,22 @@ structure_of_result (const ReldispResult * result, const FrameTimes * times,
   const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
   const ReldispCameraMotion *left = &result->cameras[RELDISP_CAMERA_LEFT];
   const ReldispCameraMotion *right = &result->cameras[RELDISP_CAMERA_RIGHT];
+  const ReldispAlignment *alignment = &result->alignment;
   gboolean valid = o && o->valid;
   gdouble relative = INFINITY, distance = INFINITY;
+  GValue objects = G_VALUE_INIT;
+  guint unmatched[2] = { 0, 0 };
   GstStructure *s;
+  guint i;
+  gint c;
 
   if (o) {
     relative = o->relative_distance;
     distance = o->distance;
   }
+  for (c = 0; c < 2; c++)
+    for (i = 0; i < result->n_regions[c]; i++)
+      unmatched[c] += result->regions[c][i].object < 0;
 
   s = gst_structure_new ("reldisp",
       "timestamp", G_TYPE_UINT64, times->timestamp,
@@ -1105,7 +1431,9 @@ structure_of_result (const ReldispResult * result, const FrameTimes * times,
       "running-time", G_TYPE_UINT64, times->running_time,
       "duration", G_TYPE_UINT64, times->duration,
       "valid", G_TYPE_BOOLEAN, valid,
+      "id", G_TYPE_UINT, o ? o->id : 0,
       "disparity", G_TYPE_DOUBLE, valid ? o->disparity : 0.0,
+      "raw-disparity", G_TYPE_DOUBLE, valid ? o->raw_disparity : 0.0,
       "leftmost-valid", G_TYPE_BOOLEAN, o && o->leftmost_valid,
       "rightmost-valid", G_TYPE_BOOLEAN, o && o->rightmost_valid,
       "leftmost-disparity", G_TYPE_DOUBLE, o ? o->leftmost_disparity : 0.0,
@@ -1118,14 +1446,33 @@ structure_of_result (const ReldispResult * result, const FrameTimes * times,
       "brightness-change", G_TYPE_BOOLEAN, left->brightness_change ||
       right->brightness_change,
       "left-brightness-gain", G_TYPE_DOUBLE, left->brightness_gain,
-      "right-brightness-gain", G_TYPE_DOUBLE, right->brightness_gain, NULL);
+      "right-brightness-gain", G_TYPE_DOUBLE, right->brightness_gain,
+      "left-unmatched", G_TYPE_UINT, unmatched[RELDISP_CAMERA_LEFT],
+      "right-unmatched", G_TYPE_UINT, unmatched[RELDISP_CAMERA_RIGHT], NULL);
   if (has_distance)
     gst_structure_set (s, "distance", G_TYPE_DOUBLE,
         valid ? distance : INFINITY, NULL);
   if (left->motion)
-    set_box (s, "left-box", left);
+    set_box (s, "left-box", box_of (result, o, RELDISP_CAMERA_LEFT));
   if (right->motion)
-    set_box (s, "right-box", right);
+    set_box (s, "right-box", box_of (result, o, RELDISP_CAMERA_RIGHT));
+  if (alignment->vertical_offset_known)
+    gst_structure_set (s, "vertical-offset-estimate", G_TYPE_DOUBLE,
+        alignment->vertical_offset, NULL);
+  if (alignment->toe_in_known)
+    gst_structure_set (s, "toe-in-disparity", G_TYPE_DOUBLE,
+        alignment->toe_in_disparity, NULL);
+
+  g_value_init (&objects, GST_TYPE_LIST);
+  for (i = 0; i < result->n_objects; i++) {
+    GValue v = G_VALUE_INIT;
+
+    g_value_init (&v, GST_TYPE_STRUCTURE);
+    g_value_take_boxed (&v, structure_of_object (&result->objects[i],
+            has_distance));
+    gst_value_list_append_and_take_value (&objects, &v);
+  }
+  gst_structure_take_value (s, "objects", &objects);
   return s;
 }
 
@@ -1264,12 +1611,42 @@ copy_field (GQuark field, const GValue * value, gpointer user_data)
 }
 
 static void
+copy_box (const ReldispCameraMotion * m, gdouble box[4])
+{
+  box[0] = m->x0;
+  box[1] = m->y0;
+  box[2] = m->x1;
+  box[3] = m->y1;
+}
+
+static void
+object_of_result (const ReldispObject * o, gboolean has_distance,
+    GstRelDispObject * out)
+{
+  out->id = o->id;
+  out->age = o->age;
+  out->valid = o->valid;
+  out->disparity = o->valid ? o->disparity : 0.0;
+  out->raw_disparity = o->valid ? o->raw_disparity : 0.0;
+  out->leftmost_valid = o->leftmost_valid;
+  out->rightmost_valid = o->rightmost_valid;
+  out->leftmost_disparity = o->leftmost_disparity;
+  out->rightmost_disparity = o->rightmost_disparity;
+  out->relative_distance = o->valid ? o->relative_distance : INFINITY;
+  out->distance = has_distance && o->valid ? o->distance : INFINITY;
+  out->vertical_offset = o->vertical_offset;
+  copy_box (&o->left, out->left_box);
+  copy_box (&o->right, out->right_box);
+}
+
+static void
 attach_metas (GstBuffer * outbuf, const ReldispResult * result,
     const gint offsets[2], gboolean has_distance, GstStructure * mirror)
 {
   GstRelDispMeta *meta = gst_buffer_add_reldisp_meta (outbuf);
   const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
   GstCustomMeta *custom;
+  guint i;
   gint c;
 
   if (meta) {
@@ -1294,17 +1671,24 @@ attach_metas (GstBuffer * outbuf, const ReldispResult * result,
         meta->distance = o->distance;
       }
     }
+    meta->n_objects = MIN (result->n_objects, GST_RELDISP_MAX_OBJECTS);
+    for (i = 0; i < meta->n_objects; i++)
+      object_of_result (&result->objects[i], has_distance, &meta->objects[i]);
+    meta->vertical_offset_known = result->alignment.vertical_offset_known;
+    meta->vertical_offset_estimate = result->alignment.vertical_offset;
+    meta->toe_in_known = result->alignment.toe_in_known;
+    meta->toe_in_disparity = result->alignment.toe_in_disparity;
     for (c = 0; c < 2; c++) {
-      const ReldispCameraMotion *m = &result->cameras[c];
+      const ReldispCameraMotion *m = box_of (result, o, c);
       gdouble *box = c == 0 ? meta->left_box : meta->right_box;
       gdouble *frame_box = c == 0 ? meta->left_frame_box :
           meta->right_frame_box;
 
       if (c == 0)
-        meta->left_motion = m->motion;
+        meta->left_motion = result->cameras[c].motion;
       else
-        meta->right_motion = m->motion;
-      if (!m->motion)
+        meta->right_motion = result->cameras[c].motion;
+      if (!result->cameras[c].motion)
         continue;
       box[0] = m->x0;
       box[1] = m->y0;
@@ -1320,11 +1704,11 @@ attach_metas (GstBuffer * outbuf, const ReldispResult * result,
   }
 
   for (c = 0; c < 2; c++) {
-    const ReldispCameraMotion *m = &result->cameras[c];
+    const ReldispCameraMotion *m = box_of (result, o, c);
     GstVideoRegionOfInterestMeta *roi;
     guint x, y, w, h;
 
-    if (!m->motion || offsets[c] < 0)
+    if (!result->cameras[c].motion || offsets[c] < 0)
       continue;
     x = (guint) floor (m->x0) + offsets[c];
     y = (guint) floor (m->y0);
@@ -1353,39 +1737,76 @@ attach_metas (GstBuffer * outbuf, const ReldispResult * result,
 #define COLOUR_TEXT 0xffffff
 #define COLOUR_BACKING 0x000000
 
+/* One colour per object id, bright enough on any picture. */
+static guint32
+colour_of_id (guint id)
+{
+  static const guint32 palette[] = {
+    0x00c8ff, 0xff8c00, 0xd24bff, 0x00e08c, 0xff4b8c, 0x8cb4ff, 0xe6e600,
+    0x4bffff
+  };
+  return palette[id % G_N_ELEMENTS (palette)];
+}
+
 static void
 annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
     gint camera, gint x_offset, gboolean has_distance)
 {
   const ReldispCameraMotion *m = &result->cameras[camera];
   const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
+  const ReldispAlignment *alignment = &result->alignment;
   gint height = result->height;
   gint thickness = MAX (1, height / 240);
   gdouble scale = MAX (0.35, height / 960.0);
+  gint line_height = (gint) (24 * scale) + 4;
   const gchar *name = camera == 0 ? "L" : "R";
   gchar label[128];
+  guint i;
 
-  if (m->motion) {
-    gboolean left_ok = o && o->leftmost_valid;
-    gboolean right_ok = o && o->rightmost_valid;
-
-    /* The box first, so the extremity lines (the paper's Figure 2) stay
-     * visible along their whole height. */
+  if (m->motion && result->n_objects == 0) {
+    /* Motion, but nothing both cameras agree on: the camera's box alone. */
     reldisp_canvas_rectangle (canvas, x_offset + m->x0, m->y0,
         x_offset + m->x1, m->y1, COLOUR_BOX, thickness);
-    reldisp_canvas_line (canvas, x_offset + m->x0, 0, x_offset + m->x0,
-        height, left_ok ? COLOUR_VALID : COLOUR_INVALID, thickness);
-    reldisp_canvas_line (canvas, x_offset + m->x1, 0, x_offset + m->x1,
-        height, right_ok ? COLOUR_VALID : COLOUR_INVALID, thickness);
+  }
+  /* Farthest first, so that the nearest object is drawn on top. */
+  for (i = result->n_objects; i-- > 0;) {
+    const ReldispObject *object = &result->objects[i];
+    const ReldispCameraMotion *b = camera == 0 ? &object->left :
+        &object->right;
+    guint32 colour = colour_of_id (object->id);
+
+    reldisp_canvas_rectangle (canvas, x_offset + b->x0, b->y0,
+        x_offset + b->x1, b->y1, colour, thickness);
+    if (i == 0) {
+      /* The nearest object's extremities across the picture (the paper's
+       * Figure 2): green where the pair was measured. */
+      reldisp_canvas_line (canvas, x_offset + b->x0, 0, x_offset + b->x0,
+          height, object->leftmost_valid ? COLOUR_VALID : COLOUR_INVALID,
+          thickness);
+      reldisp_canvas_line (canvas, x_offset + b->x1, 0, x_offset + b->x1,
+          height, object->rightmost_valid ? COLOUR_VALID : COLOUR_INVALID,
+          thickness);
+    }
+    if (!object->valid)
+      g_snprintf (label, sizeof (label), "#%u", object->id);
+    else if (has_distance && isfinite (object->distance))
+      g_snprintf (label, sizeof (label), "#%u %.2fm", object->id,
+          object->distance);
+    else
+      g_snprintf (label, sizeof (label), "#%u %.1fpx", object->id,
+          object->disparity);
+    reldisp_canvas_label (canvas, x_offset + (gint) MAX (0.0, b->x0),
+        (gint) MAX ((gdouble) line_height + 4, b->y0 - line_height), label,
+        scale, COLOUR_TEXT, colour);
   }
 
   if (o && o->valid) {
     if (has_distance && isfinite (o->distance))
-      g_snprintf (label, sizeof (label), "%s d=%.2fpx Z=%.2fm", name,
-          o->disparity, o->distance);
+      g_snprintf (label, sizeof (label), "%s #%u d=%.2fpx Z=%.2fm", name,
+          o->id, o->disparity, o->distance);
     else
-      g_snprintf (label, sizeof (label), "%s d=%.2fpx rel=%.2f", name,
-          o->disparity, o->relative_distance);
+      g_snprintf (label, sizeof (label), "%s #%u d=%.2fpx rel=%.2f", name,
+          o->id, o->disparity, o->relative_distance);
   } else if (result->state == RELDISP_FRAME_STALE) {
     g_snprintf (label, sizeof (label), "%s waiting for both cameras", name);
   } else if (result->state != RELDISP_FRAME_ANALYSED) {
@@ -1399,6 +1820,22 @@ annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
   }
   reldisp_canvas_label (canvas, x_offset + 4, 4, label, scale, COLOUR_TEXT,
       COLOUR_BACKING);
+
+  /* How the cameras are mounted, once known: what to straighten. */
+  if (camera == RELDISP_CAMERA_LEFT && (alignment->vertical_offset_known ||
+          alignment->toe_in_known)) {
+    gchar vertical[48] = "", toe_in[48] = "";
+
+    if (alignment->vertical_offset_known)
+      g_snprintf (vertical, sizeof (vertical), "vertical offset %.1fpx ",
+          alignment->vertical_offset);
+    if (alignment->toe_in_known)
+      g_snprintf (toe_in, sizeof (toe_in), "toe-in %.1fpx",
+          -alignment->toe_in_disparity);
+    g_snprintf (label, sizeof (label), "%s%s", vertical, toe_in);
+    reldisp_canvas_label (canvas, x_offset + 4, height - line_height - 4,
+        label, scale, COLOUR_TEXT, COLOUR_BACKING);
+  }
 }
 
 static void
@@ -1414,6 +1851,16 @@ params_of_settings (const GstRelDispSettings * s, ReldispParams * p)
   p->baseline = s->baseline;
   p->hfov = s->hfov;
   p->disparity_offset = s->disparity_offset;
+  p->separate_objects = s->separate_objects;
+  p->max_objects = s->max_objects;
+  p->min_area = s->min_area;
+  p->merge_distance = s->merge_distance;
+  p->min_disparity = s->min_disparity;
+  p->max_disparity = s->max_disparity;
+  p->vertical_offset = s->vertical_offset;
+  p->distance_scale = s->distance_scale;
+  p->smoothing = s->smoothing;
+  p->smoothing_beta = s->smoothing_beta;
 }
 
 static GstFlowReturn
@@ -1445,25 +1892,33 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
   gint negotiated_widths[2] = { 0, 0 }, negotiated_heights[2] = { 0, 0 };
   GstFlowReturn ret = GST_FLOW_OK;
 
-  if (!state->analyzer)
-    return GST_FLOW_NOT_NEGOTIATED;
-
   GST_OBJECT_LOCK (self);
   settings = self->settings;
   GST_OBJECT_UNLOCK (self);
   params_of_settings (&settings, &params);
-  has_distance = params.baseline > 0.0 && params.hfov > 0.0;
+  has_distance = params.distance_scale > 0.0 ||
+      (params.baseline > 0.0 && params.hfov > 0.0);
 
+  g_mutex_lock (&self->analyzer_lock);
+  if (!state->analyzer) {
+    g_mutex_unlock (&self->analyzer_lock);
+    return GST_FLOW_NOT_NEGOTIATED;
+  }
   status = reldisp_analyzer_set_params (state->analyzer, &params);
   if (status != RELDISP_OK) {
-    /* The property ranges keep this from happening; say so if it does. */
+    gchar *why = g_strdup (reldisp_analyzer_last_error (state->analyzer));
+
+    g_mutex_unlock (&self->analyzer_lock);
+    /* The property ranges keep most of this from happening; the rest
+     * (min-disparity above max-disparity) is named here. */
     GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
-        ("Invalid reldisp settings: %s",
-            reldisp_analyzer_last_error (state->analyzer)),
+        ("Invalid reldisp settings: %s", why),
         ("reldisp_analyzer_set_params() returned %s",
             reldisp_status_to_string (status)));
+    g_free (why);
     return GST_FLOW_ERROR;
   }
+  g_mutex_unlock (&self->analyzer_lock);
 
   if (get_input_sizes (self, widths, heights) &&
       (widths[0] != widths[1] || heights[0] != heights[1])) {
@@ -1554,6 +2009,12 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
     }
   }
 
+  g_mutex_lock (&self->analyzer_lock);
+  if (!state->analyzer) {
+    g_mutex_unlock (&self->analyzer_lock);
+    ret = GST_FLOW_FLUSHING;
+    goto done;
+  }
   status = reldisp_analyzer_process_with_masks (state->analyzer, fresh[0],
       fresh[1], GST_CLOCK_TIME_IS_VALID (times.running_time) ?
       (gint64) times.running_time : -1,
@@ -1561,14 +2022,18 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
       width, settings.output == GST_RELDISP_OUTPUT_MOTION ?
       state->mask[1] : NULL, width, &result);
   if (status != RELDISP_OK) {
+    gchar *why = g_strdup (reldisp_analyzer_last_error (state->analyzer));
+
+    g_mutex_unlock (&self->analyzer_lock);
     GST_ELEMENT_ERROR (self, STREAM, FAILED,
-        ("Could not analyse the stereo frame: %s",
-            reldisp_analyzer_last_error (state->analyzer)),
+        ("Could not analyse the stereo frame: %s", why),
         ("reldisp_analyzer_process_with_masks() returned %s",
             reldisp_status_to_string (status)));
+    g_free (why);
     ret = GST_FLOW_ERROR;
     goto done;
   }
+  g_mutex_unlock (&self->analyzer_lock);
   GST_LOG_OBJECT (self, "output %" GST_TIME_FORMAT ": left %s, right %s, "
       "%s, %s; motion %d/%d, boxes %.2f-%.2f x %.2f-%.2f / %.2f-%.2f x "
       "%.2f-%.2f", GST_TIME_ARGS (times.timestamp),
@@ -1667,4 +2132,56 @@ done:
     gst_element_post_message (GST_ELEMENT (self),
         gst_message_new_element (GST_OBJECT (self), message));
   return ret;
+}
+
+static gboolean
+gst_reldisp_calibrate (GstRelDisp * self, gdouble distance)
+{
+  ReldispCalibration calibration;
+  ReldispStatus status = RELDISP_ERROR_NOT_READY;
+  gchar *why = NULL;
+  GstStructure *s;
+
+  g_mutex_lock (&self->analyzer_lock);
+  if (self->state.analyzer) {
+    status = reldisp_analyzer_calibrate (self->state.analyzer, distance,
+        &calibration);
+    if (status != RELDISP_OK)
+      why = g_strdup (reldisp_analyzer_last_error (self->state.analyzer));
+  } else {
+    why = g_strdup ("reldisp is not running (no frames seen yet)");
+  }
+  g_mutex_unlock (&self->analyzer_lock);
+
+  if (status != RELDISP_OK) {
+    GST_ELEMENT_WARNING (self, STREAM, FAILED,
+        ("Could not calibrate at %g m: %s", distance, why),
+        ("calibrate: reldisp_analyzer_calibrate() returned %s",
+            reldisp_status_to_string (status)));
+    g_free (why);
+    return FALSE;
+  }
+
+  GST_OBJECT_LOCK (self);
+  self->settings.distance_scale = calibration.distance_scale;
+  self->settings.disparity_offset = calibration.disparity_offset;
+  GST_OBJECT_UNLOCK (self);
+  GST_INFO_OBJECT (self, "calibrated at %g m (disparity %.3f px): "
+      "distance-scale %.4f, disparity-offset %.4f", distance,
+      calibration.disparity, calibration.distance_scale,
+      calibration.disparity_offset);
+  g_object_notify (G_OBJECT (self), "distance-scale");
+  g_object_notify (G_OBJECT (self), "disparity-offset");
+
+  s = gst_structure_new ("reldisp-calibrated",
+      "distance", G_TYPE_DOUBLE, calibration.distance,
+      "disparity", G_TYPE_DOUBLE, calibration.disparity,
+      "distance-scale", G_TYPE_DOUBLE, calibration.distance_scale,
+      "disparity-offset", G_TYPE_DOUBLE, calibration.disparity_offset,
+      "solved-scale", G_TYPE_BOOLEAN, calibration.solved_scale != 0,
+      "solved-offset", G_TYPE_BOOLEAN, calibration.solved_offset != 0,
+      "points", G_TYPE_UINT, calibration.points, NULL);
+  gst_element_post_message (GST_ELEMENT (self),
+      gst_message_new_element (GST_OBJECT (self), s));
+  return TRUE;
 }

@@ -51,6 +51,22 @@ gst_reldisp_meta_init (GstMeta * meta, G_GNUC_UNUSED gpointer params,
   return TRUE;
 }
 
+guint
+gst_reldisp_meta_get_n_objects (const GstRelDispMeta * meta)
+{
+  g_return_val_if_fail (meta != NULL, 0);
+  return MIN (meta->n_objects, GST_RELDISP_MAX_OBJECTS);
+}
+
+const GstRelDispObject *
+gst_reldisp_meta_get_object (const GstRelDispMeta * meta, guint index)
+{
+  g_return_val_if_fail (meta != NULL, NULL);
+  if (index >= gst_reldisp_meta_get_n_objects (meta))
+    return NULL;
+  return &meta->objects[index];
+}
+
 static void
 scale_box (gdouble box[4], gdouble sx, gdouble sy)
 {

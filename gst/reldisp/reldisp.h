@@ -36,6 +36,52 @@ G_BEGIN_DECLS
 typedef struct _GstRelDispMeta GstRelDispMeta;
 
 /**
+ * GST_RELDISP_MAX_OBJECTS:
+ *
+ * The most objects a #GstRelDispMeta holds.
+ */
+#define GST_RELDISP_MAX_OBJECTS 16
+
+/**
+ * GstRelDispObject:
+ * @id: stable while the object is tracked from frame to frame (1, 2, ...)
+ * @age: frames this id has been seen in
+ * @valid: at least one conjugate pair was measured
+ * @disparity: mean of the valid pairs, smoothed over time when the element's
+ *   smoothing is on (camera pixels)
+ * @raw_disparity: this frame's mean of the valid pairs, unsmoothed
+ * @leftmost_valid: the left-most pair was measured
+ * @rightmost_valid: the right-most pair was measured
+ * @leftmost_disparity: left camera's left-most x minus the right camera's
+ * @rightmost_disparity: the same for the right-most points
+ * @relative_distance: (W/2) / (@disparity + disparity-offset), +inf when not
+ *   positive
+ * @distance: metres, when the meta's @has_distance
+ * @vertical_offset: left minus right top/bottom edges, camera pixels
+ * @left_box: x0, y0, x1, y1 of the object in the left camera, camera pixels
+ * @right_box: the same in the right camera
+ *
+ * One moving object seen by both cameras.
+ */
+typedef struct
+{
+  guint id;
+  guint age;
+  gboolean valid;
+  gdouble disparity;
+  gdouble raw_disparity;
+  gboolean leftmost_valid;
+  gboolean rightmost_valid;
+  gdouble leftmost_disparity;
+  gdouble rightmost_disparity;
+  gdouble relative_distance;
+  gdouble distance;
+  gdouble vertical_offset;
+  gdouble left_box[4];
+  gdouble right_box[4];
+} GstRelDispObject;
+
+/**
  * GstRelDispMeta:
  * @meta: parent #GstMeta
  * @valid: at least one conjugate pair was measured on this frame
@@ -61,6 +107,17 @@ typedef struct _GstRelDispMeta GstRelDispMeta;
  * @right_frame_box: the same for the right camera
  * @brightness_change: a camera's whole picture changed brightness
  *   (auto-exposure, flicker); nothing is measured on such a frame
+ * @n_objects: how many of @objects are set
+ * @objects: every object seen by both cameras, nearest valid first; the
+ *   top-level fields above describe the first one (boxes: its boxes, or
+ *   each camera's whole motion when there is no object).  Read them with
+ *   gst_reldisp_meta_get_object().
+ * @vertical_offset_known: @vertical_offset_estimate is set
+ * @vertical_offset_estimate: running estimate of how much lower the left
+ *   picture lies than the right one (px), from the objects so far
+ * @toe_in_known: @toe_in_disparity is set
+ * @toe_in_disparity: running estimate of the disparity of a point at
+ *   infinity (px; negative when the cameras toe in)
  *
  * Values are those of the reldisp element message for the same frame.
  */
@@ -91,6 +148,14 @@ struct _GstRelDispMeta
 
   gboolean brightness_change;
 
+  guint n_objects;
+  GstRelDispObject objects[GST_RELDISP_MAX_OBJECTS];
+
+  gboolean vertical_offset_known;
+  gdouble vertical_offset_estimate;
+  gboolean toe_in_known;
+  gdouble toe_in_disparity;
+
   /*< private >*/
   gpointer _gst_reserved[GST_PADDING_LARGE];
 };
@@ -117,6 +182,27 @@ GstRelDispMeta *gst_buffer_get_reldisp_meta (GstBuffer * buffer);
 /* Adds a meta with every value cleared (valid = FALSE, boxes -1). */
 GST_RELDISP_API
 GstRelDispMeta *gst_buffer_add_reldisp_meta (GstBuffer * buffer);
+
+/**
+ * gst_reldisp_meta_get_n_objects:
+ * @meta: a #GstRelDispMeta
+ *
+ * Returns: how many objects @meta describes
+ */
+GST_RELDISP_API
+guint gst_reldisp_meta_get_n_objects (const GstRelDispMeta * meta);
+
+/**
+ * gst_reldisp_meta_get_object:
+ * @meta: a #GstRelDispMeta
+ * @index: 0 for the nearest valid object, up to n_objects - 1
+ *
+ * Returns: (transfer none) (nullable): the object, or %NULL when @index is
+ *   out of range
+ */
+GST_RELDISP_API
+const GstRelDispObject *gst_reldisp_meta_get_object (const GstRelDispMeta *
+    meta, guint index);
 
 G_END_DECLS
 

@@ -150,6 +150,8 @@ gst_reldisp_test_src_scenario_get_type (void)
     {RELDISP_SCENARIO_STAND, "Stands at the distance property waving one arm",
         "stand"},
     {RELDISP_SCENARIO_TWO, "Two figures at different depths", "two"},
+    {RELDISP_SCENARIO_CROSS,
+        "Two figures walking sideways, the far one passing behind", "cross"},
     {0, NULL, NULL}
   };
 

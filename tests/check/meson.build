@@ -24,6 +24,10 @@ check_suites = {
     'test_unlinked_pad_is_an_error', 'test_camera_removed_while_playing',
     'test_state_cycles', 'test_brightness_step',
   ]],
+  'reldisp-objects' : ['elements/reldisp-objects.c', [
+    'test_two_objects_in_message_and_meta', 'test_max_objects_and_paper_mode',
+    'test_calibrate_signal', 'test_vertical_offset_estimate',
+  ]],
 }
 
 foreach name, spec : check_suites

@@ -38,3 +38,21 @@ foreach case : [
     suite : 'core',
   )
 endforeach
+
+objects_test = executable('test-objects',
+  files('test-objects.cpp'),
+  cpp_args : ['-UG_DISABLE_ASSERT'],
+  dependencies : [reldisp_core_dep, synthetic_dep, glib_dep],
+)
+foreach case : [
+    'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
+    'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
+  ]
+  test('objects/' + case, objects_test,
+    args : ['--tap', '-p', '/objects/' + case],
+    protocol : 'tap',
+    env : test_env,
+    timeout : 300,
+    suite : 'core',
+  )
+endforeach

@@ -594,13 +594,27 @@ void test_stale_camera() {
   render_at(2);
   r = a.process(left, right, 2 * kFrameNs);
   g_assert_cmpint(r.state, ==, RELDISP_FRAME_ANALYSED);
-  g_assert_true(r.objects[0].valid);
   // Both differences span frames 0..2: the same box in both cameras.
-  g_assert_cmpfloat_with_epsilon(r.objects[0].left.x0, 75.0, kEdgeTolerance);
-  g_assert_cmpfloat_with_epsilon(r.objects[0].leftmost_disparity, 15.0,
-                                 kEdgeTolerance);
-  g_assert_cmpfloat_with_epsilon(r.objects[0].rightmost_disparity, 15.0,
-                                 kEdgeTolerance);
+  const ReldispCameraMotion &lm = r.cameras[RELDISP_CAMERA_LEFT];
+  const ReldispCameraMotion &rm = r.cameras[RELDISP_CAMERA_RIGHT];
+  g_assert_cmpfloat_with_epsilon(lm.x0, 75.0, kEdgeTolerance);
+  g_assert_cmpfloat_with_epsilon(lm.x1, 153.0, kEdgeTolerance);
+  g_assert_cmpfloat_with_epsilon(lm.x0 - rm.x0, 15.0, kEdgeTolerance);
+  g_assert_cmpfloat_with_epsilon(lm.x1 - rm.x1, 15.0, kEdgeTolerance);
+  // A flat object moves only at its edges: the leading and the trailing
+  // strip are two regions in each view, at the same depth and close, so one
+  // object.
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 2);
+  g_assert_cmpuint(r.n_objects, ==, 1);
+  const ReldispObject &o = r.objects[0];
+  g_assert_true(o.valid);
+  g_assert_cmpfloat_with_epsilon(o.left.x0, 75.0, kEdgeTolerance);
+  g_assert_cmpfloat_with_epsilon(o.left.x1, 153.0, kEdgeTolerance);
+  g_assert_cmpfloat_with_epsilon(o.leftmost_disparity, 15.0, kEdgeTolerance);
+  g_assert_cmpfloat_with_epsilon(o.rightmost_disparity, 15.0, kEdgeTolerance);
+  for (int c = 0; c < 2; c++)
+    for (uint32_t i = 0; i < r.n_regions[c]; i++)
+      g_assert_cmpint(r.regions[c][i].object, ==, 0);
 }
 
 void test_masks() {

@@ -24,11 +24,11 @@ spec.loader.exec_module(demo)
 Gst = demo.Gst
 
 
-def pipeline(scenario, frames, src_extra=""):
+def pipeline(scenario, frames, src_extra="", reldisp_extra=""):
     return demo.SYNTHETIC.format(
         scenario=scenario, frames=frames, width=640, height=480,
         baseline=0.08, hfov=60, src_extra=src_extra,
-        reldisp_extra="") + "fakesink"
+        reldisp_extra=reldisp_extra) + "fakesink"
 
 
 def check(condition, message):
@@ -63,7 +63,10 @@ def walk():
 
 
 def rotate():
-    rows = demo.collect(pipeline("rotate", 240))
+    # The paper's experiment: the extremities of the whole figure, whose two
+    # turning shoulders move as separate regions.
+    rows = demo.collect(pipeline("rotate", 240,
+                                 reldisp_extra="separate-objects=false"))
     both = [r for r in rows if r["leftmost_valid"] and r["rightmost_valid"]]
     r = demo.pearson([x["leftmost_disparity"] for x in both],
                      [x["rightmost_disparity"] for x in both])

@@ -1,0 +1,566 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+
+#include "objects.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <utility>
+
+namespace reldisp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Without timestamps the frames are taken to come at 30 per second.
+constexpr double kDefaultFrameSeconds = 1.0 / 30.0;
+
+// The One-Euro filter's speed estimate is itself smoothed at this cutoff.
+constexpr double kSpeedCutoffHz = 1.0;
+
+// A track and an object sharing this fraction of the narrower one's columns
+// may be the same mover.
+constexpr double kMinimumSharedColumns = 0.4;
+
+// Per frame unseen (or of a box that changed size), a track's speeds shrink
+// by this factor.
+constexpr double kCoastingDamping = 0.7;
+// A box is the same size within this fraction.
+constexpr double kSameSizeFraction = 0.25;
+// An object's disparity may differ from its track's prediction by this
+// many px or this fraction.
+constexpr double kDisparityGatePixels = 3.0;
+constexpr double kDisparityGateFraction = 0.25;
+
+constexpr double kDisparitySpeedGain = 0.2;
+
+// A track not seen for this long has left (or stopped moving).
+constexpr double kTrackLifetimeSeconds = 2.5;
+
+// How far an unseen track's object may have gone, per second unseen, as a
+// fraction of the frame width: a hidden mover comes out elsewhere.
+constexpr double kCoastingReach = 0.25;
+
+// Two regions are one object only when they share at least this fraction of
+// the shorter one's rows.
+constexpr double kMinimumRowOverlap = 0.5;
+
+// ... and are as wide as each other: within this fraction of their disparity
+// (the depth extent of a body a third of its distance deep) or this many px,
+// and this fraction of their width for the thresholding's differences.
+constexpr double kDepthExtent = 0.35;
+constexpr double kWidthSlackPixels = 4.0;
+constexpr double kWidthSlack = 0.01;
+
+// The most neighbouring regions of one camera taken together as one object.
+constexpr int kMaxPieces = 3;
+// A match's quality is 1 for a perfect pair and falls with the differences
+// in rows and width; each extra piece costs it this much, so that separate
+// objects, each matched well, stay separate, while a mover that fell apart
+// differently in the two views is taken whole.
+constexpr double kPiecePenalty = 0.2;
+constexpr double kMinimumQuality = 0.02;
+
+// Two objects are at the same depth when their disparities agree within
+// this many px or this fraction.
+constexpr double kSameDepthPixels = 1.5;
+constexpr double kSameDepthFraction = 0.06;
+constexpr double kSameDepthGap = 5.0;
+
+// The running vertical offset: the median of this many recent samples, known
+// after kMinimumVerticalSamples.
+constexpr size_t kVerticalWindow = 64;
+constexpr uint32_t kMinimumVerticalSamples = 8;
+
+// A mover's disparity-against-height line gives the toe-in intercept once it
+// has this many samples over at least this ratio of apparent sizes.
+constexpr double kToeInMinimumSamples = 30;
+constexpr double kToeInMinimumRange = 1.25;
+constexpr size_t kToeInHistory = 16;
+
+double smoothing_factor(double cutoff_hz, double dt) {
+  const double tau = 1.0 / (2.0 * kPi * cutoff_hz);
+  return 1.0 / (1.0 + tau / dt);
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t half = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + half, v.end());
+  if (v.size() % 2) return v[half];
+  const double upper = v[half];
+  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + half));
+}
+
+// The disparity a pair of regions suggests: from an extremity pair clear of
+// the borders where there is one, else from the centres.
+double pair_disparity(const ReldispRegion &l, const ReldispRegion &r) {
+  if (!l.left_at_border && !r.left_at_border) return l.x0 - r.x0;
+  if (!l.right_at_border && !r.right_at_border) return l.x1 - r.x1;
+  return 0.5 * ((l.x0 + l.x1) - (r.x0 + r.x1));
+}
+
+}  // namespace
+
+double OneEuroFilter::filter(double value, double dt, double time_constant,
+                             double beta) {
+  if (!initialised_ || !(dt > 0.0)) {
+    initialised_ = true;
+    value_ = value;
+    speed_ = 0.0;
+    return value_;
+  }
+  const double predicted = value_ + speed_ * dt;
+  const double raw_speed = (value - value_) / dt;
+  speed_ += smoothing_factor(kSpeedCutoffHz, dt) * (raw_speed - speed_);
+  const double cutoff =
+      1.0 / (2.0 * kPi * time_constant) + beta * std::fabs(speed_);
+  value_ = predicted + smoothing_factor(cutoff, dt) * (value - predicted);
+  return value_;
+}
+
+namespace {
+
+// The union of regions [first, first + n) of one camera: one object seen in
+// pieces.
+ReldispRegion union_of(const ReldispRegion *regions, int first, int n) {
+  ReldispRegion u = regions[first];
+  for (int k = first + 1; k < first + n; k++) {
+    const ReldispRegion &g = regions[k];
+    if (g.x1 > u.x1) {
+      u.x1 = g.x1;
+      u.right_at_border = g.right_at_border;
+    }
+    if (g.y0 < u.y0) {
+      u.y0 = g.y0;
+      u.top_at_border = g.top_at_border;
+    }
+    if (g.y1 > u.y1) {
+      u.y1 = g.y1;
+      u.bottom_at_border = g.bottom_at_border;
+    }
+    u.moving_pixels += g.moving_pixels;
+  }
+  return u;
+}
+
+// The quality of a match, in (0, 1], or 0 when the two cannot be one object.
+double pair_gain(const ReldispParams &params, double max_disparity,
+                 const ReldispRegion &l, const ReldispRegion &r) {
+  const double ry0 = r.y0 + params.vertical_offset;
+  const double ry1 = r.y1 + params.vertical_offset;
+  const double lh = l.y1 - l.y0, rh = r.y1 - r.y0;
+  const double shorter = std::max(1.0, std::min(lh, rh));
+  const double overlap = std::min(l.y1, ry1) - std::max(l.y0, ry0);
+  if (overlap < kMinimumRowOverlap * shorter) return 0.0;
+  const double d = pair_disparity(l, r) + params.disparity_offset;
+  if (d < params.min_disparity || d > max_disparity) return 0.0;
+  double cost = (std::fabs(l.y0 - ry0) + std::fabs(l.y1 - ry1)) / shorter;
+  const bool clipped = l.left_at_border || l.right_at_border ||
+                       r.left_at_border || r.right_at_border;
+  if (!clipped) {
+    // The same thing is about as wide in both views: its left-most and
+    // right-most disparities differ only by its depth extent, a fraction of
+    // its distance and so of its disparity.
+    const double lw = l.x1 - l.x0, rw = r.x1 - r.x0;
+    const double wider = std::max(1.0, std::max(lw, rw));
+    const double difference = std::fabs(lw - rw);
+    const double allowed =
+        std::max(kWidthSlackPixels, kDepthExtent * std::fabs(d)) +
+        kWidthSlack * wider;
+    if (difference > allowed) return 0.0;
+    cost += difference / allowed;
+  }
+  return 1.0 - 0.5 * std::min(cost, 1.5);
+}
+
+// The disparity of a match from its extremity pairs clear of the borders;
+// false when both are at a border.
+bool match_disparity(const RegionMatch &m, double &d) {
+  double sum = 0.0;
+  int n = 0;
+  if (!m.left.left_at_border && !m.right.left_at_border) {
+    sum += m.left.x0 - m.right.x0;
+    n++;
+  }
+  if (!m.left.right_at_border && !m.right.right_at_border) {
+    sum += m.left.x1 - m.right.x1;
+    n++;
+  }
+  d = n ? sum / n : 0.0;
+  return n > 0;
+}
+
+// Neighbouring objects at the same depth, sharing rows and close beside
+// each other, are the pieces of one mover (two swinging arms beside a still
+// torso): one object.
+void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
+                      const ReldispRegion *right,
+                      std::vector<RegionMatch> &matches) {
+  for (size_t k = 0; k + 1 < matches.size();) {
+    const RegionMatch &a = matches[k], &b = matches[k + 1];
+    double da = 0.0, db = 0.0;
+    const bool measured = match_disparity(a, da) && match_disparity(b, db);
+    const double wa = a.left.x1 - a.left.x0, wb = b.left.x1 - b.left.x0;
+    const double shorter =
+        std::max(1.0, std::min(a.left.y1 - a.left.y0, b.left.y1 - b.left.y0));
+    const double overlap =
+        std::min(a.left.y1, b.left.y1) - std::max(a.left.y0, b.left.y0);
+    const double gap = b.left.x0 - a.left.x1;
+    const bool same_depth =
+        measured &&
+        std::fabs(da - db) <=
+            std::max(kSameDepthPixels, kSameDepthFraction * std::max(da, db));
+    // Beside each other: within the larger's width, or within a gap that
+    // scales with the distance as their sizes do (a few times their
+    // disparity, half a metre for cameras 8 cm apart).
+    const double allowed_gap =
+        std::max({static_cast<double>(params.merge_distance), wa, wb,
+                  kSameDepthGap * std::max(da, db)});
+    const bool beside =
+        overlap >= kMinimumRowOverlap * shorter && gap <= allowed_gap;
+    if (!same_depth || !beside) {
+      k++;
+      continue;
+    }
+    RegionMatch m;
+    m.left_first = a.left_first;
+    m.left_count = b.left_first + b.left_count - a.left_first;
+    m.right_first = a.right_first;
+    m.right_count = b.right_first + b.right_count - a.right_first;
+    m.left = union_of(left, m.left_first, m.left_count);
+    m.right = union_of(right, m.right_first, m.right_count);
+    matches[k] = m;
+    matches.erase(matches.begin() + static_cast<ptrdiff_t>(k) + 1);
+  }
+}
+
+}  // namespace
+
+std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
+                                       const ReldispRegion *left, int n_left,
+                                       const ReldispRegion *right,
+                                       int n_right) {
+  const double max_disparity =
+      params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
+  // An order-preserving assignment of most gain (quality times the motion
+  // it explains), as in aligning two sequences; a step may take up to
+  // kMaxPieces neighbouring regions of either camera as one object, because one
+  // mover can fall apart into pieces differently in the two views.  Each piece
+  // matched alone counts more than the pieces together, so separate objects
+  // stay separate.
+  const int stride = n_right + 1;
+  std::vector<double> best(static_cast<size_t>(n_left + 1) * stride, 0.0);
+  struct Step {
+    int a, b;  // pieces taken from left and right; 0 = a region skipped
+  };
+  std::vector<Step> step(best.size(), {0, 0});
+  for (int i = 0; i <= n_left; i++)
+    for (int j = 0; j <= n_right; j++) {
+      if (i == 0 && j == 0) continue;
+      double &here = best[static_cast<size_t>(i) * stride + j];
+      Step &how = step[static_cast<size_t>(i) * stride + j];
+      here = -1.0;
+      if (i > 0 && best[static_cast<size_t>(i - 1) * stride + j] > here) {
+        here = best[static_cast<size_t>(i - 1) * stride + j];
+        how = {1, 0};
+      }
+      if (j > 0 && best[static_cast<size_t>(i) * stride + j - 1] > here) {
+        here = best[static_cast<size_t>(i) * stride + j - 1];
+        how = {0, 1};
+      }
+      for (int a = 1; a <= std::min(i, kMaxPieces); a++)
+        for (int b = 1; b <= std::min(j, kMaxPieces); b++) {
+          const ReldispRegion l = union_of(left, i - a, a);
+          const ReldispRegion r = union_of(right, j - b, b);
+          double g = pair_gain(params, max_disparity, l, r);
+          if (g <= 0.0) continue;
+          // Weighed by how much motion the match explains.
+          g = std::max(kMinimumQuality, g - kPiecePenalty * (a + b - 2)) *
+              (static_cast<double>(l.moving_pixels) + r.moving_pixels);
+          const double total =
+              best[static_cast<size_t>(i - a) * stride + j - b] + g;
+          if (total > here) {
+            here = total;
+            how = {a, b};
+          }
+        }
+    }
+  std::vector<RegionMatch> matches;
+  for (int i = n_left, j = n_right; i > 0 || j > 0;) {
+    const Step how = step[static_cast<size_t>(i) * stride + j];
+    if (how.a > 0 && how.b > 0) {
+      RegionMatch m;
+      m.left_first = i - how.a;
+      m.left_count = how.a;
+      m.right_first = j - how.b;
+      m.right_count = how.b;
+      m.left = union_of(left, m.left_first, m.left_count);
+      m.right = union_of(right, m.right_first, m.right_count);
+      matches.push_back(m);
+    }
+    i -= how.a > 0 ? how.a : 0;
+    j -= how.b > 0 ? how.b : 0;
+    if (how.a == 0 && how.b == 0) break;
+  }
+  std::reverse(matches.begin(), matches.end());
+  merge_same_depth(params, left, right, matches);
+  return matches;
+}
+
+void ObjectTracker::reset() {
+  // The alignment estimates describe the cameras, not the frames: kept.
+  tracks_.clear();
+  have_time_ = false;
+}
+
+void ObjectTracker::add_toe_in_sample(Track &t, const ReldispObject &o) {
+  const ReldispCameraMotion &l = o.left, &r = o.right;
+  if (!o.valid || l.top_at_border || l.bottom_at_border || r.top_at_border ||
+      r.bottom_at_border)
+    return;
+  const double h = 0.5 * ((l.y1 - l.y0) + (r.y1 - r.y0));
+  if (h <= 0.0) return;
+  t.n += 1;
+  t.sh += h;
+  t.sd += o.raw_disparity;
+  t.shh += h * h;
+  t.shd += h * o.raw_disparity;
+  t.min_h = t.n == 1 ? h : std::min(t.min_h, h);
+  t.max_h = t.n == 1 ? h : std::max(t.max_h, h);
+}
+
+namespace {
+
+bool toe_in_intercept(double n, double sh, double sd, double shh, double shd,
+                      double min_h, double max_h, double &intercept) {
+  if (n < kToeInMinimumSamples || max_h < kToeInMinimumRange * min_h)
+    return false;
+  const double det = n * shh - sh * sh;
+  if (!(det > 0.0)) return false;
+  const double slope = (n * shd - sh * sd) / det;
+  intercept = (sd - slope * sh) / n;
+  // Disparity grows with apparent size for anything real.
+  return slope > 0.0 && std::isfinite(intercept);
+}
+
+}  // namespace
+
+void ObjectTracker::refresh_toe_in(ReldispAlignment &alignment) {
+  std::vector<double> estimates = toe_in_estimates_;
+  uint32_t samples = 0;
+  for (const Track &t : tracks_) {
+    double c;
+    if (toe_in_intercept(t.n, t.sh, t.sd, t.shh, t.shd, t.min_h, t.max_h, c)) {
+      estimates.push_back(c);
+      samples += static_cast<uint32_t>(t.n);
+    }
+  }
+  alignment.toe_in_known = !estimates.empty();
+  alignment.toe_in_disparity = median_of(estimates);
+  alignment.toe_in_samples =
+      samples + static_cast<uint32_t>(toe_in_estimates_.size());
+}
+
+void ObjectTracker::update(const ReldispParams &params, int width,
+                           int64_t timestamp, ReldispObject *objects,
+                           uint32_t n_objects, ReldispAlignment &alignment) {
+  double dt = kDefaultFrameSeconds;
+  if (timestamp >= 0 && have_time_ && timestamp > last_time_)
+    dt = (timestamp - last_time_) * 1e-9;
+  have_time_ = timestamp >= 0;
+  last_time_ = timestamp;
+
+  // Every track moved on by its speed; where each object is.
+  struct Measure {
+    double x, y, w, h, d;
+  };
+  std::vector<Measure> measures(n_objects);
+  for (uint32_t k = 0; k < n_objects; k++) {
+    const ReldispObject &o = objects[k];
+    Measure &m = measures[k];
+    m.x = 0.5 * (o.left.x0 + o.left.x1);
+    m.y = 0.5 * (o.left.y0 + o.left.y1);
+    m.w = o.left.x1 - o.left.x0;
+    m.h = o.left.y1 - o.left.y0;
+    m.d = o.valid ? o.raw_disparity
+                  : 0.5 * ((o.left.x0 + o.left.x1) - (o.right.x0 + o.right.x1));
+  }
+  for (Track &t : tracks_) {
+    t.x += t.vx * dt;
+    t.y += t.vy * dt;
+    if (t.has_disparity) t.disparity += t.disparity_speed * dt;
+    if (t.missed > 0) {
+      // Unseen, a track slows down rather than flying off on a speed that
+      // may have come from a piece of it starting or stopping.
+      t.vx *= kCoastingDamping;
+      t.vy *= kCoastingDamping;
+      t.disparity_speed *= kCoastingDamping;
+    }
+  }
+
+  struct Candidate {
+    double cost;
+    size_t track;
+    uint32_t object;
+  };
+  std::vector<Candidate> candidates;
+  for (size_t i = 0; i < tracks_.size(); i++) {
+    const Track &t = tracks_[i];
+    for (uint32_t k = 0; k < n_objects; k++) {
+      const Measure &m = measures[k];
+      // Near enough, or sharing enough columns: one mover's box changes
+      // size when its pieces start and stop moving.
+      const double unseen = t.missed * dt;
+      const double gate_x = std::max(24.0, 0.6 * std::max(m.w, t.width)) +
+                            kCoastingReach * width * unseen;
+      const double dx = std::fabs(m.x - t.x);
+      const double shared = std::min(m.x + m.w / 2, t.x + t.width / 2) -
+                            std::max(m.x - m.w / 2, t.x - t.width / 2);
+      const double shared_fraction =
+          shared / std::max(1.0, std::min(m.w, t.width));
+      if (dx > gate_x && shared_fraction < kMinimumSharedColumns) continue;
+      // The best match shares most of both boxes, so that a sliver of a
+      // mover does not take its id from the rest of it.
+      double cost =
+          1.0 - std::max(0.0, shared) / std::max(1.0, std::max(m.w, t.width));
+      if (t.has_disparity) {
+        const double gate_d =
+            std::max(kDisparityGatePixels,
+                     kDisparityGateFraction *
+                         std::max(std::fabs(m.d), std::fabs(t.disparity)));
+        const double dd = std::fabs(m.d - t.disparity);
+        if (dd > gate_d) continue;
+        cost += dd / gate_d;
+      }
+      cost += 0.5 * std::fabs(m.h - t.height) /
+              std::max(1.0, std::max(m.h, t.height));
+      // Between equals, the longer-lived track keeps its object.
+      cost -= 0.1 * std::min(t.age, 30u) / 30.0;
+      candidates.push_back({cost, i, k});
+    }
+  }
+  std::sort(
+      candidates.begin(), candidates.end(),
+      [](const Candidate &a, const Candidate &b) { return a.cost < b.cost; });
+  std::vector<int> track_of(n_objects, -1);
+  std::vector<bool> track_taken(tracks_.size(), false);
+  for (const Candidate &c : candidates) {
+    if (track_taken[c.track] || track_of[c.object] >= 0) continue;
+    track_taken[c.track] = true;
+    track_of[c.object] = static_cast<int>(c.track);
+  }
+
+  for (size_t i = 0; i < tracks_.size(); i++)
+    if (!track_taken[i]) tracks_[i].missed++;
+  for (uint32_t k = 0; k < n_objects; k++) {
+    if (track_of[k] >= 0) continue;
+    Track t{};
+    t.id = next_id_++;
+    if (next_id_ == 0) next_id_ = 1;
+    t.x = measures[k].x;
+    t.y = measures[k].y;
+    t.width = measures[k].w;
+    t.height = measures[k].h;
+    track_of[k] = static_cast<int>(tracks_.size());
+    tracks_.push_back(t);
+  }
+
+  for (uint32_t k = 0; k < n_objects; k++) {
+    Track &t = tracks_[track_of[k]];
+    ReldispObject &o = objects[k];
+    const Measure &m = measures[k];
+    // The time since this track was last seen: its speed spans it.
+    const double seen_dt = dt * (t.missed + 1);
+    const bool same_size =
+        std::fabs(m.w - t.width) <= kSameSizeFraction * std::max(m.w, t.width);
+    if (t.age > 0 && t.missed == 0 && same_size) {
+      // The prediction moved t.x on by a frame of the old speed; the new
+      // speed is what the measurement says about it.  A box that changed
+      // size (a piece started or stopped moving) says nothing about it.
+      const double x_before = t.x - t.vx * seen_dt;
+      const double y_before = t.y - t.vy * seen_dt;
+      t.vx = 0.5 * t.vx + 0.5 * (m.x - x_before) / seen_dt;
+      t.vy = 0.5 * t.vy + 0.5 * (m.y - y_before) / seen_dt;
+    } else if (!same_size) {
+      t.vx *= kCoastingDamping;
+      t.vy *= kCoastingDamping;
+    }
+    t.x = m.x;
+    t.y = m.y;
+    t.width = m.w;
+    t.height = m.h;
+    if (o.valid) {
+      if (t.has_disparity) {
+        // An outlier (one extremity off for a frame) moves the track's
+        // disparity a little and its speed not at all.
+        const double innovation = o.raw_disparity - t.disparity;
+        const double gate =
+            std::max(kDisparityGatePixels,
+                     kDisparityGateFraction * std::fabs(t.disparity));
+        const bool outlier = std::fabs(innovation) > 0.5 * gate;
+        if (!outlier && t.missed == 0)
+          t.disparity_speed += kDisparitySpeedGain * (innovation / seen_dt);
+        t.disparity += (outlier ? 0.2 : 0.6) * innovation;
+      } else {
+        t.disparity = o.raw_disparity;
+      }
+      t.has_disparity = true;
+      if (params.smoothing > 0.0) {
+        o.disparity = t.smoother.filter(
+            o.raw_disparity, seen_dt, params.smoothing, params.smoothing_beta);
+        o.smoothed = 1;
+        reldisp_distance_from_disparity(&params, width, o.disparity,
+                                        &o.relative_distance, &o.distance);
+      }
+      add_toe_in_sample(t, o);
+    }
+    t.missed = 0;
+    t.age++;
+    o.id = t.id;
+    o.age = t.age;
+  }
+
+  // Tracks gone for too long leave; what they said about toe-in stays.
+  for (size_t i = 0; i < tracks_.size();) {
+    Track &t = tracks_[i];
+    if (t.missed * dt <= kTrackLifetimeSeconds) {
+      i++;
+      continue;
+    }
+    double c;
+    if (toe_in_intercept(t.n, t.sh, t.sd, t.shh, t.shd, t.min_h, t.max_h, c)) {
+      if (toe_in_estimates_.size() >= kToeInHistory)
+        toe_in_estimates_.erase(toe_in_estimates_.begin());
+      toe_in_estimates_.push_back(c);
+    }
+    tracks_.erase(tracks_.begin() + static_cast<ptrdiff_t>(i));
+  }
+
+  // The vertical offset from every valid object's edges clear of a border.
+  vertical_offsets_.resize(kVerticalWindow);
+  for (uint32_t k = 0; k < n_objects; k++) {
+    const ReldispObject &o = objects[k];
+    if (!o.valid) continue;
+    const ReldispCameraMotion &l = o.left, &r = o.right;
+    auto add = [this](double v) {
+      vertical_offsets_[vertical_next_] = v;
+      vertical_next_ = (vertical_next_ + 1) % kVerticalWindow;
+      vertical_samples_++;
+    };
+    if (!l.top_at_border && !r.top_at_border) add(l.y0 - r.y0);
+    if (!l.bottom_at_border && !r.bottom_at_border) add(l.y1 - r.y1);
+  }
+  const size_t held = std::min<size_t>(vertical_samples_, kVerticalWindow);
+  alignment.vertical_offset_samples = vertical_samples_;
+  alignment.vertical_offset_known =
+      vertical_samples_ >= kMinimumVerticalSamples;
+  alignment.vertical_offset = median_of(std::vector<double>(
+      vertical_offsets_.begin(),
+      vertical_offsets_.begin() + static_cast<ptrdiff_t>(held)));
+  refresh_toe_in(alignment);
+}
+
+}  // namespace reldisp

@@ -1,0 +1,336 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ *
+ * reldisp beyond the paper, through pipelines of the test source: several
+ * objects in the message and the meta, smoothing, the calibrate signal and
+ * the alignment estimates.
+ */
+
+#include <math.h>
+#include <string.h>
+
+#include <gst/check/gstcheck.h>
+#include <gst/reldisp/reldisp.h>
+
+static gchar *
+stereo_pipeline (const gchar * scenario, const gchar * src_extra,
+    guint frames, const gchar * reldisp_extra)
+{
+  return g_strdup_printf ("reldisptestsrc view=left scenario=%s %s "
+      "num-buffers=%u ! video/x-raw,format=GRAY8,width=640,height=480,"
+      "framerate=30/1 ! r.sink_left "
+      "reldisptestsrc view=right scenario=%s %s num-buffers=%u ! "
+      "video/x-raw,format=GRAY8,width=640,height=480,framerate=30/1 ! "
+      "r.sink_right reldisp name=r baseline=0.08 hfov=60 %s ! "
+      "fakesink name=sink", scenario, src_extra, frames, scenario,
+      src_extra, frames, reldisp_extra);
+}
+
+/* Runs a pipeline to EOS, handing every element message to on_message. */
+static void
+run_pipeline (GstElement * pipeline,
+    void (*on_message) (const GstStructure * s, gpointer data), gpointer data)
+{
+  GstBus *bus = gst_element_get_bus (pipeline);
+  gboolean done = FALSE;
+
+  fail_unless (gst_element_set_state (pipeline, GST_STATE_PLAYING) !=
+      GST_STATE_CHANGE_FAILURE);
+  while (!done) {
+    GstMessage *msg = gst_bus_timed_pop (bus, 60 * GST_SECOND);
+
+    fail_unless (msg != NULL, "no message within 60 s");
+    switch (GST_MESSAGE_TYPE (msg)) {
+      case GST_MESSAGE_ELEMENT:
+        if (on_message)
+          on_message (gst_message_get_structure (msg), data);
+        break;
+      case GST_MESSAGE_ERROR:{
+        GError *err = NULL;
+        gchar *debug = NULL;
+
+        gst_message_parse_error (msg, &err, &debug);
+        fail ("error: %s (%s)", err->message, debug);
+        break;
+      }
+      case GST_MESSAGE_EOS:
+        done = TRUE;
+        break;
+      default:
+        break;
+    }
+    gst_message_unref (msg);
+  }
+  gst_element_set_state (pipeline, GST_STATE_NULL);
+  gst_object_unref (bus);
+}
+
+typedef struct
+{
+  guint messages;
+  guint two_valid;
+  guint max_objects_seen;
+  guint ids[2];
+  gboolean fields_ok;
+} ObjectsSeen;
+
+static void
+count_objects (const GstStructure * s, gpointer data)
+{
+  ObjectsSeen *seen = data;
+  const GValue *list;
+  guint i, n, valid = 0;
+
+  if (!gst_structure_has_name (s, "reldisp"))
+    return;
+  seen->messages++;
+  list = gst_structure_get_value (s, "objects");
+  fail_unless (list != NULL && GST_VALUE_HOLDS_LIST (list));
+  n = gst_value_list_get_size (list);
+  seen->max_objects_seen = MAX (seen->max_objects_seen, n);
+  for (i = 0; i < n; i++) {
+    const GstStructure *o =
+        gst_value_get_structure (gst_value_list_get_value (list, i));
+    gboolean ok;
+    guint id;
+    gdouble d, raw;
+
+    fail_unless (gst_structure_has_name (o, "object"));
+    seen->fields_ok &= gst_structure_get_uint (o, "id", &id) &&
+        gst_structure_get_double (o, "disparity", &d) &&
+        gst_structure_get_double (o, "raw-disparity", &raw) &&
+        gst_structure_get_boolean (o, "valid", &ok) &&
+        gst_structure_has_field (o, "left-box") &&
+        gst_structure_has_field (o, "right-box") &&
+        gst_structure_has_field (o, "distance");
+    valid += ok;
+    if (i == 0) {
+      guint top_id;
+      gdouble top_d;
+
+      /* The top-level fields are the first (nearest valid) object's. */
+      fail_unless (gst_structure_get_uint (s, "id", &top_id));
+      fail_unless_equals_int (top_id, id);
+      fail_unless (gst_structure_get_double (s, "disparity", &top_d));
+      fail_unless_equals_float (top_d, ok ? d : 0.0);
+    }
+    if (i < 2 && ok)
+      seen->ids[i] = id;
+  }
+  seen->two_valid += valid >= 2;
+}
+
+static GstPadProbeReturn
+check_meta (G_GNUC_UNUSED GstPad * pad, GstPadProbeInfo * info,
+    gpointer data)
+{
+  GstBuffer *buf = GST_PAD_PROBE_INFO_BUFFER (info);
+  GstRelDispMeta *meta = gst_buffer_get_reldisp_meta (buf);
+  guint *with_two = data;
+  guint n, i;
+
+  fail_unless (meta != NULL);
+  n = gst_reldisp_meta_get_n_objects (meta);
+  fail_unless (gst_reldisp_meta_get_object (meta, n) == NULL);
+  for (i = 0; i < n; i++) {
+    const GstRelDispObject *o = gst_reldisp_meta_get_object (meta, i);
+
+    fail_unless (o != NULL && o->id > 0);
+    fail_unless (o->left_box[2] > o->left_box[0]);
+    if (o->valid)
+      fail_unless (isfinite (o->distance) && o->distance > 0.0);
+  }
+  if (n >= 2 && meta->objects[0].valid && meta->objects[1].valid) {
+    (*with_two)++;
+    /* Nearest first. */
+    fail_unless (meta->objects[0].disparity >= meta->objects[1].disparity);
+    fail_unless_equals_float (meta->disparity, meta->objects[0].disparity);
+  }
+  return GST_PAD_PROBE_OK;
+}
+
+GST_START_TEST (test_two_objects_in_message_and_meta)
+{
+  gchar *desc = stereo_pipeline ("two", "", 90, "");
+  GstElement *pipeline = gst_parse_launch (desc, NULL);
+  GstElement *sink = gst_bin_get_by_name (GST_BIN (pipeline), "sink");
+  GstPad *pad = gst_element_get_static_pad (sink, "sink");
+  ObjectsSeen seen = { 0, 0, 0, {0, 0}, TRUE };
+  guint with_two = 0;
+
+  fail_unless (pipeline != NULL);
+  gst_pad_add_probe (pad, GST_PAD_PROBE_TYPE_BUFFER, check_meta, &with_two,
+      NULL);
+  run_pipeline (pipeline, count_objects, &seen);
+  GST_INFO ("%u messages, %u with two valid objects, meta %u", seen.messages,
+      seen.two_valid, with_two);
+  fail_unless_equals_int (seen.messages, 90);
+  fail_unless (seen.fields_ok);
+  fail_unless (seen.two_valid >= 60, "%u of 90 with both figures",
+      seen.two_valid);
+  fail_unless_equals_int (with_two, seen.two_valid);
+  fail_unless (seen.ids[0] != seen.ids[1]);
+  gst_object_unref (pad);
+  gst_object_unref (sink);
+  gst_object_unref (pipeline);
+  g_free (desc);
+}
+
+GST_END_TEST;
+
+GST_START_TEST (test_max_objects_and_paper_mode)
+{
+  const gchar *extras[] = { "max-objects=1", "separate-objects=false" };
+  guint k;
+
+  for (k = 0; k < G_N_ELEMENTS (extras); k++) {
+    gchar *desc = stereo_pipeline ("two", "", 45, extras[k]);
+    GstElement *pipeline = gst_parse_launch (desc, NULL);
+    ObjectsSeen seen = { 0, 0, 0, {0, 0}, TRUE };
+
+    run_pipeline (pipeline, count_objects, &seen);
+    fail_unless_equals_int (seen.max_objects_seen, 1);
+    fail_unless_equals_int (seen.two_valid, 0);
+    gst_object_unref (pipeline);
+    g_free (desc);
+  }
+}
+
+GST_END_TEST;
+
+typedef struct
+{
+  GstElement *reldisp;
+  guint frames;
+  gboolean calibrated_ok;
+  gboolean early_refused;
+  guint calibrated_messages;
+  gdouble offset_in_message;
+  gdouble distances_sum;
+  guint distances;
+} Calibration;
+
+static void
+calibrate_on_message (const GstStructure * s, gpointer data)
+{
+  Calibration *c = data;
+
+  if (gst_structure_has_name (s, "reldisp-calibrated")) {
+    c->calibrated_messages++;
+    fail_unless (gst_structure_get_double (s, "disparity-offset",
+            &c->offset_in_message));
+    fail_unless (gst_structure_has_field (s, "distance-scale"));
+    return;
+  }
+  if (!gst_structure_has_name (s, "reldisp"))
+    return;
+  c->frames++;
+  if (c->frames == 40) {
+    /* From the application thread, as a user would. */
+    g_signal_emit_by_name (c->reldisp, "calibrate", 2.0, &c->calibrated_ok);
+  }
+  if (c->frames > 50) {
+    gboolean valid;
+    gdouble distance;
+
+    if (gst_structure_get_boolean (s, "valid", &valid) && valid &&
+        gst_structure_get_double (s, "distance", &distance)) {
+      c->distances_sum += distance;
+      c->distances++;
+    }
+  }
+}
+
+GST_START_TEST (test_calibrate_signal)
+{
+  gchar *desc = stereo_pipeline ("stand", "distance=2 convergence=1", 90,
+      "smoothing=0.25");
+  GstElement *pipeline = gst_parse_launch (desc, NULL);
+  Calibration c = { 0 };
+  gdouble offset = 0.0;
+  GstBus *bus;
+  GstMessage *warning;
+  gboolean ok = TRUE;
+
+  c.reldisp = gst_bin_get_by_name (GST_BIN (pipeline), "r");
+  /* Not running yet: refused with a warning that says why. */
+  g_signal_emit_by_name (c.reldisp, "calibrate", 2.0, &ok);
+  fail_if (ok);
+  bus = gst_element_get_bus (pipeline);
+  warning = gst_bus_pop_filtered (bus, GST_MESSAGE_WARNING);
+  fail_unless (warning != NULL);
+  {
+    GError *err = NULL;
+
+    gst_message_parse_warning (warning, &err, NULL);
+    fail_unless (strstr (err->message, "calibrate") != NULL, "%s",
+        err->message);
+    g_error_free (err);
+  }
+  gst_message_unref (warning);
+  gst_object_unref (bus);
+
+  run_pipeline (pipeline, calibrate_on_message, &c);
+  fail_unless (c.calibrated_ok);
+  fail_unless_equals_int (c.calibrated_messages, 1);
+  g_object_get (c.reldisp, "disparity-offset", &offset, NULL);
+  fail_unless_equals_float (offset, c.offset_in_message);
+  fail_unless (fabs (offset) > 5.0, "offset %f", offset);
+  fail_unless (c.distances >= 20);
+  GST_INFO ("after calibration: %.3f m", c.distances_sum / c.distances);
+  fail_unless (fabs (c.distances_sum / c.distances - 2.0) <= 0.06,
+      "mean distance %f", c.distances_sum / c.distances);
+  gst_object_unref (c.reldisp);
+  gst_object_unref (pipeline);
+  g_free (desc);
+}
+
+GST_END_TEST;
+
+typedef struct
+{
+  gboolean known;
+  gdouble estimate;
+} Alignment;
+
+static void
+read_alignment (const GstStructure * s, gpointer data)
+{
+  Alignment *a = data;
+
+  if (!gst_structure_has_name (s, "reldisp"))
+    return;
+  if (gst_structure_get_double (s, "vertical-offset-estimate", &a->estimate))
+    a->known = TRUE;
+}
+
+GST_START_TEST (test_vertical_offset_estimate)
+{
+  gchar *desc = stereo_pipeline ("walk", "vertical-shift=6", 120, "");
+  GstElement *pipeline = gst_parse_launch (desc, NULL);
+  Alignment a = { 0 };
+
+  run_pipeline (pipeline, read_alignment, &a);
+  fail_unless (a.known);
+  fail_unless (fabs (a.estimate + 6.0) <= 1.0, "estimate %f", a.estimate);
+  gst_object_unref (pipeline);
+  g_free (desc);
+}
+
+GST_END_TEST;
+
+static Suite *
+reldisp_objects_suite (void)
+{
+  Suite *s = suite_create ("reldisp-objects");
+  TCase *tc = tcase_create ("general");
+
+  suite_add_tcase (s, tc);
+  tcase_set_timeout (tc, 120);
+  tcase_add_test (tc, test_two_objects_in_message_and_meta);
+  tcase_add_test (tc, test_max_objects_and_paper_mode);
+  tcase_add_test (tc, test_calibrate_signal);
+  tcase_add_test (tc, test_vertical_offset_estimate);
+  return s;
+}
+
+GST_CHECK_MAIN (reldisp_objects);
