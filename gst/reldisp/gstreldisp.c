@@ -58,6 +58,22 @@
  *   nothing was differenced), compensated before differencing
  * - `state` (string): "analysed", "first", "stale", "reset-size",
  *   "reset-time" or, for a summary, "summary"
+ * - `id` (guint): the nearest object's id (0 when none); `raw-disparity`
+ *   (gdouble): its disparity before #GstRelDisp:smoothing
+ * - `objects` (GstValueList of GstStructure "object"): every object seen by
+ *   both cameras, nearest valid first, each with `id`, `age`, `valid`,
+ *   `disparity`, `raw-disparity`, the extremity fields, `relative-distance`,
+ *   `distance` (when known), `vertical-offset`, `left-box` and `right-box`
+ * - `left-unmatched`, `right-unmatched` (guint): moving regions of one
+ *   camera that nothing in the other matched
+ * - `vertical-offset-estimate`, `toe-in-disparity` (gdouble): running
+ *   estimates of the cameras' alignment, once known
+ *
+ * The top-level measurement fields describe the nearest valid object.
+ * With #GstRelDisp:separate-objects off, all of a camera's motion is one
+ * object, as in the paper.  The #GstRelDisp::calibrate action signal turns
+ * a known distance into #GstRelDisp:distance-scale or
+ * #GstRelDisp:disparity-offset and posts a "reldisp-calibrated" message.
  *
  * A summary (#GstRelDisp:message-interval > 0) also has `frames` and
  * `valid-frames` (guint); its disparities are the means over the frames of

@@ -112,6 +112,16 @@ void fuzz_analyzer(Stream &s) {
     p.hfov = wild(s, 0, 200);
     p.disparity_offset = wild(s, -100, 100);
     p.max_frame_gap_ns = s.chance(10) ? -1 : s.range(0, 1000000000);
+    p.min_area = s.range(-2, 5000);
+    p.merge_distance = s.range(-2, 300);
+    p.max_objects = s.range(-1, 20);
+    p.separate_objects = s.chance(20) ? 0 : 1;
+    p.min_disparity = wild(s, -200, 50);
+    p.max_disparity = wild(s, 0, 500);
+    p.vertical_offset = wild(s, -50, 50);
+    p.distance_scale = wild(s, 0, 100);
+    p.smoothing = wild(s, 0, 70);
+    p.smoothing_beta = wild(s, 0, 120);
   }
   const char *why = nullptr;
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, &why);
@@ -167,10 +177,35 @@ void fuzz_analyzer(Stream &s) {
       continue;
     }
     check(result.n_objects <= RELDISP_MAX_OBJECTS, "too many objects");
+    check(result.n_objects <= static_cast<uint32_t>(p.max_objects),
+          "more objects than max_objects");
     for (uint32_t i = 0; i < result.n_objects; i++) {
       const ReldispObject &o = result.objects[i];
       if (o.valid) check(std::isfinite(o.disparity), "a valid NaN disparity");
       check(o.left.x0 >= 0 && o.left.x1 <= width, "a box outside the frame");
+      check(o.id > 0, "an object without an id");
+    }
+    for (int c = 0; c < 2; c++) {
+      check(result.n_regions[c] <= RELDISP_MAX_REGIONS, "too many regions");
+      for (uint32_t i = 0; i < result.n_regions[c]; i++) {
+        const int object = result.regions[c][i].object;
+        check(object >= -1 && object < static_cast<int>(result.n_objects),
+              "a region of no object");
+      }
+    }
+    if (s.chance(10)) {
+      ReldispCalibration cal;
+      const double distance = wild(s, -1, 10);
+      const ReldispStatus cs = reldisp_analyzer_calibrate(a, distance, &cal);
+      if (cs != RELDISP_OK) {
+        check(*reldisp_analyzer_last_error(a) != '\0',
+              "a failed calibration says nothing");
+      } else {
+        ReldispParams now;
+        reldisp_analyzer_get_params(a, &now);
+        check(reldisp_params_validate(&now, nullptr) == RELDISP_OK,
+              "calibration left invalid parameters");
+      }
     }
     if (s.chance(10)) reldisp_analyzer_reset(a);
     if (s.chance(10)) {
