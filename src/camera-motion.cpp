@@ -28,7 +28,7 @@ constexpr double kMinimumAutomaticThreshold = 4.0;
 
 // Enough rows for a stable median at any frame size, few enough to cost a
 // small fraction of the main pass.
-constexpr int kNoiseSampleTargetPixels = 1 << 13;
+constexpr int kNoiseSampleTargetPixels = 1 << 12;
 
 // Below this the two frames have the same brightness: no compensation, the
 // difference stays exact.
@@ -474,12 +474,15 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
   const int r = radius_;
   const int taps = 2 * r + 1;
   const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
-  const int first_x = box.x0 - r;  // padded_row_[i] is column first_x + i
+  const int first_x =
+      box.x0 - r;  // byte i of a padded row is column first_x + i
   const int diff_x0 = std::max(0, first_x);
   const int diff_x1 = std::min(w, box.x1 + r);
 
-  padded_row_.resize(static_cast<size_t>(bw) + 2 * r);
-  raw_ring_.resize(static_cast<size_t>(taps) * bw);
+  // Each raw ring row is the padded difference row the horizontal filter
+  // reads: the difference is written once, where it is used.
+  const size_t padded_width = static_cast<size_t>(bw) + 2 * r;
+  raw_ring_.resize(static_cast<size_t>(taps) * padded_width);
   ring_.resize(static_cast<size_t>(taps) * bw);
   filtered_row_.resize(bw);
   mask_row_.resize(bw);
@@ -488,15 +491,15 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
   row_count_.assign(bh, 0);
   row_mass_.assign(bh, 0.0f);
 
-  uint8_t *padded = padded_row_.data();
-  uint8_t *diff = padded + (diff_x0 - first_x);
   int next_row = std::max(0, box.y0 - r);
   uint32_t moving = 0;
   for (int y = box.y0; y < box.y1; y++) {
     const int needed = std::min(y + r, h - 1);
     for (; next_row <= needed; next_row++) {
-      const size_t slot = static_cast<size_t>(next_row % taps) * bw;
+      const size_t slot = static_cast<size_t>(next_row % taps);
       const size_t row = static_cast<size_t>(next_row) * w;
+      uint8_t *padded = raw_ring_.data() + slot * padded_width;
+      uint8_t *diff = padded + (diff_x0 - first_x);
       kernels::difference(
           frame.data + static_cast<ptrdiff_t>(next_row) * frame.stride +
               diff_x0,
@@ -505,9 +508,8 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
       for (int i = 0; i < diff_x0 - first_x; i++) padded[i] = diff[0];
       for (int i = diff_x1 - first_x; i < bw + 2 * r; i++)
         padded[i] = diff[diff_x1 - diff_x0 - 1];
-      std::memcpy(raw_ring_.data() + slot, padded + r, bw);
       kernels::filter_row(padded, kernel_h_.data(), taps, bw,
-                          ring_.data() + slot);
+                          ring_.data() + slot * bw);
     }
 
     const uint16_t *rows[kMaxTaps];
@@ -525,7 +527,8 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
         if (labels[(box.x0 + i) / kBlockSize] != label) filtered[i] = 0;
     }
 
-    const uint8_t *raw = raw_ring_.data() + static_cast<size_t>(y % taps) * bw;
+    const uint8_t *raw =
+        raw_ring_.data() + static_cast<size_t>(y % taps) * padded_width + r;
     uint8_t *mask_row =
         mask ? (box.shared
                     ? mask_row_.data()

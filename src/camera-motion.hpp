@@ -122,8 +122,7 @@ class CameraMotion {
   std::vector<int> order_;
 
   // Scratch reused across frames so the hot path does not allocate.
-  std::vector<uint8_t> padded_row_;
-  std::vector<uint8_t> raw_ring_;  // (2r + 1) rows of |difference|
+  std::vector<uint8_t> raw_ring_;  // (2r + 1) padded rows of |difference|
   std::vector<uint16_t> ring_;     // (2r + 1) horizontally filtered rows
   std::vector<uint16_t> filtered_row_;
   std::vector<uint8_t> mask_row_;

@@ -231,11 +231,10 @@ void fuzz_canvas(Stream &s) {
     pl.shift_x = s.range(-1, 3);
     pl.shift_y = s.range(-1, 3);
     const int cols = width >> std::clamp(pl.shift_x, 0, 2);
-    pl.stride = (cols + 1) * std::clamp(pl.sample_size, 1, 4) -
-                (s.chance(5) ? 8 : 0);
+    pl.stride =
+        (cols + 1) * std::clamp(pl.sample_size, 1, 4) - (s.chance(5) ? 8 : 0);
     const int rows = (height >> std::clamp(pl.shift_y, 0, 2)) + 1;
-    storage[p].assign(static_cast<size_t>(std::max(pl.stride, 1)) * rows +
-                          16,
+    storage[p].assign(static_cast<size_t>(std::max(pl.stride, 1)) * rows + 16,
                       0);
     pl.data = s.chance(3) ? nullptr : storage[p].data();
     for (int i = 0; i < 4; i++)
@@ -322,10 +321,11 @@ int main(int argc, char **argv) {
   uint64_t seed = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    if (!std::strcmp(argv[i], "--seed"))
+      seed = std::strtoull(argv[i + 1], nullptr, 10);
   }
-  const auto end = std::chrono::steady_clock::now() +
-                   std::chrono::duration<double>(seconds);
+  const auto end =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   uint64_t iterations = 0;
   uint8_t input[64];
   uint64_t x = seed * 0x9e3779b97f4a7c15ULL + 1;
