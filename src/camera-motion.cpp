@@ -292,6 +292,7 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
   block_sums_.assign(blocks_x_, 0);
   active_.resize(static_cast<size_t>(blocks_x_) * blocks_y_);
+  row_active_.resize(blocks_y_);
   const int full_blocks = w / kBlockSize;
   const int last_columns = w - full_blocks * kBlockSize;
   for (int y = 0; y < h; y++) {
@@ -307,12 +308,18 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
     const uint32_t *sums = block_sums_.data();
     const auto limit =
         static_cast<uint32_t>(block_threshold * rows * kBlockSize);
-    for (int b = 0; b < full_blocks; b++) active[b] = sums[b] > limit;
+    uint8_t any = 0;
+    for (int b = 0; b < full_blocks; b++) {
+      active[b] = sums[b] > limit;
+      any |= active[b];
+    }
     if (last_columns) {
       active[full_blocks] =
           sums[full_blocks] >
           static_cast<uint32_t>(block_threshold * rows * last_columns);
+      any |= active[full_blocks];
     }
+    row_active_[y / kBlockSize] = any;
     std::fill(block_sums_.begin(), block_sums_.end(), 0u);
   }
 }
@@ -324,8 +331,10 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   grown_.resize(active_.size());
   grown_rows_.resize(active_.size());
   const int m = merge_blocks;
-  // Shifted ORs, whole rows at a time, so that the loops vectorise.
+  // Shifted ORs, whole rows at a time, so that the loops vectorise; rows
+  // with no moving block are skipped.
   for (int y = 0; y < by; y++) {
+    if (!row_active_[y]) continue;
     const uint8_t *a = active_.data() + static_cast<size_t>(y) * bx;
     uint8_t *g = grown_rows_.data() + static_cast<size_t>(y) * bx;
     std::memcpy(g, a, bx);
@@ -334,13 +343,21 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
       for (int x = k; x < bx; x++) g[x] |= a[x - k];
     }
   }
+  grown_any_.assign(by, 0);
   for (int y = 0; y < by; y++) {
     uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
-    std::memset(g, 0, bx);
+    bool first = true;
     for (int k = std::max(0, y - m); k <= std::min(by - 1, y + m); k++) {
+      if (!row_active_[k]) continue;
       const uint8_t *h = grown_rows_.data() + static_cast<size_t>(k) * bx;
-      for (int x = 0; x < bx; x++) g[x] |= h[x];
+      if (first) {
+        std::memcpy(g, h, bx);
+        first = false;
+      } else {
+        for (int x = 0; x < bx; x++) g[x] |= h[x];
+      }
     }
+    grown_any_[y] = !first;
   }
 
   // Runs of grown blocks, joined with the overlapping runs of the row above.
@@ -356,7 +373,8 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   for (int y = 0; y < by; y++) {
     const uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
     const size_t row_begin = runs_.size();
-    int x = 0;
+    // Rows with nothing grown are skipped whole.
+    int x = grown_any_[y] ? 0 : bx;
     while (x < bx) {
       // Mostly still: skip eight blocks at a time.
       uint64_t eight;
@@ -369,6 +387,10 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
         continue;
       }
       const int start = x;
+      // Through moving stretches eight blocks at a time too.
+      while (x + 8 <= bx &&
+             (std::memcpy(&eight, g + x, 8), eight == 0x0101010101010101ULL))
+        x += 8;
       while (x < bx && g[x]) x++;
       const int index = static_cast<int>(runs_.size());
       runs_.push_back({y, start, x, index});
@@ -464,20 +486,21 @@ constexpr uint16_t kNoLabel = 0xffff;
 
 }  // namespace
 
-bool CameraMotion::measure_component(const ReldispPlane &frame,
-                                     const PixelBox &box, int label,
-                                     const MotionSettings &settings,
-                                     uint16_t gain_q8, Thresholds thresholds,
-                                     uint8_t *mask, int mask_stride,
-                                     ReldispRegion &region) {
+uint32_t CameraMotion::project_box(const ReldispPlane &frame,
+                                   const PixelBox &box, int label, int x0,
+                                   int x1, int y0, int y1, uint16_t gain_q8,
+                                   Thresholds thresholds, uint8_t *mask,
+                                   int mask_stride, uint16_t *column_count,
+                                   uint32_t *column_mass, int32_t *row_count,
+                                   float *row_mass) {
   const int w = width_, h = height_;
   const int r = radius_;
   const int taps = 2 * r + 1;
-  const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
-  const int first_x =
-      box.x0 - r;  // byte i of a padded row is column first_x + i
+  const int bw = x1 - x0;
+  // Byte i of a padded row is column first_x + i.
+  const int first_x = x0 - r;
   const int diff_x0 = std::max(0, first_x);
-  const int diff_x1 = std::min(w, box.x1 + r);
+  const int diff_x1 = std::min(w, x1 + r);
 
   // Each raw ring row is the padded difference row the horizontal filter
   // reads: the difference is written once, where it is used.
@@ -486,14 +509,10 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
   ring_.resize(static_cast<size_t>(taps) * bw);
   filtered_row_.resize(bw);
   mask_row_.resize(bw);
-  column_count16_.assign(bw, 0);
-  column_mass32_.assign(bw, 0);
-  row_count_.assign(bh, 0);
-  row_mass_.assign(bh, 0.0f);
 
-  int next_row = std::max(0, box.y0 - r);
+  int next_row = std::max(0, y0 - r);
   uint32_t moving = 0;
-  for (int y = box.y0; y < box.y1; y++) {
+  for (int y = y0; y < y1; y++) {
     const int needed = std::min(y + r, h - 1);
     for (; next_row <= needed; next_row++) {
       const size_t slot = static_cast<size_t>(next_row % taps);
@@ -524,28 +543,162 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
       const uint16_t *labels = pixel_labels_.data() +
                                static_cast<size_t>(y / kBlockSize) * blocks_x_;
       for (int i = 0; i < bw; i++)
-        if (labels[(box.x0 + i) / kBlockSize] != label) filtered[i] = 0;
+        if (labels[(x0 + i) / kBlockSize] != label) filtered[i] = 0;
     }
 
     const uint8_t *raw =
         raw_ring_.data() + static_cast<size_t>(y % taps) * padded_width + r;
     uint8_t *mask_row =
-        mask ? (box.shared
-                    ? mask_row_.data()
-                    : mask + static_cast<ptrdiff_t>(y) * mask_stride + box.x0)
-             : nullptr;
-    uint32_t row_mass = 0;
-    const int row_count = kernels::threshold_and_project(
+        mask
+            ? (box.shared ? mask_row_.data()
+                          : mask + static_cast<ptrdiff_t>(y) * mask_stride + x0)
+            : nullptr;
+    uint32_t mass = 0;
+    const int count = kernels::threshold_and_project(
         filtered, raw, bw, thresholds.filtered_q8, thresholds.raw_minimum,
-        column_count16_.data(), column_mass32_.data(), &row_mass, mask_row);
+        column_count, column_mass, &mass, mask_row);
     if (mask && box.shared) {
-      uint8_t *out = mask + static_cast<ptrdiff_t>(y) * mask_stride + box.x0;
+      uint8_t *out = mask + static_cast<ptrdiff_t>(y) * mask_stride + x0;
       for (int i = 0; i < bw; i++) out[i] |= mask_row_[i];
     }
-    row_count_[y - box.y0] = row_count;
-    row_mass_[y - box.y0] = static_cast<float>(row_mass);
-    moving += static_cast<uint32_t>(row_count);
+    if (row_count) {
+      row_count[y - y0] = count;
+      row_mass[y - y0] = static_cast<float>(mass);
+    }
+    moving += static_cast<uint32_t>(count);
   }
+  return moving;
+}
+
+namespace {
+
+// The index of the first (last) entry of count[from, to) reaching minimum,
+// or -1.
+int first_reaching(const uint16_t *count, int from, int to, int minimum) {
+  for (int i = from; i < to; i++)
+    if (count[i] >= minimum) return i;
+  return -1;
+}
+
+int last_reaching(const uint16_t *count, int from, int to, int minimum) {
+  for (int i = to - 1; i >= from; i--)
+    if (count[i] >= minimum) return i;
+  return -1;
+}
+
+int first_reaching(const int32_t *count, int from, int to, int minimum) {
+  for (int i = from; i < to; i++)
+    if (count[i] >= minimum) return i;
+  return -1;
+}
+
+int last_reaching(const int32_t *count, int from, int to, int minimum) {
+  for (int i = to - 1; i >= from; i--)
+    if (count[i] >= minimum) return i;
+  return -1;
+}
+
+}  // namespace
+
+uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
+                                     const PixelBox &box, int label,
+                                     const MotionSettings &settings,
+                                     uint16_t gain_q8, Thresholds thresholds) {
+  const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
+  // A band must reach this far past the first moving column (row) for the
+  // sub-pixel search.
+  const int room = radius_ + 3;
+  uint16_t *counts = column_count16_.data();
+  uint32_t *masses = column_mass32_.data();
+
+  // Strips of columns from the left until the left-most moving column is
+  // found with room behind it; the same from the right.
+  int left = 0, right = bw;
+  while (left < right) {
+    const int end = std::min(right, left + kBandWidth);
+    project_box(frame, box, label, box.x0 + left, box.x0 + end, box.y0, box.y1,
+                gain_q8, thresholds, nullptr, 0, counts + left, masses + left,
+                nullptr, nullptr);
+    left = end;
+    const int f = first_reaching(counts, 0, left, settings.min_pixels);
+    if (f >= 0 && left >= f + room) break;
+  }
+  while (right > left) {
+    const int start = std::max(left, right - kBandWidth);
+    project_box(frame, box, label, box.x0 + start, box.x0 + right, box.y0,
+                box.y1, gain_q8, thresholds, nullptr, 0, counts + start,
+                masses + start, nullptr, nullptr);
+    right = start;
+    const int l = last_reaching(counts, right, bw, settings.min_pixels);
+    if (l >= 0 && right <= l - room) break;
+  }
+
+  int moving_columns = 0;
+  for (int x = 0; x < bw; x++)
+    moving_columns += counts[x] >= settings.min_pixels;
+  const int row_minimum =
+      std::max(1, std::min(settings.min_pixels, moving_columns));
+
+  // Strips of rows from the top and the bottom, across the whole box; their
+  // column sums are not needed.
+  band_count16_.assign(bw, 0);
+  band_mass32_.assign(bw, 0);
+  int top = 0, bottom = bh;
+  while (top < bottom) {
+    const int end = std::min(bottom, top + kBandWidth);
+    project_box(frame, box, label, box.x0, box.x1, box.y0 + top, box.y0 + end,
+                gain_q8, thresholds, nullptr, 0, band_count16_.data(),
+                band_mass32_.data(), row_count_.data() + top,
+                row_mass_.data() + top);
+    top = end;
+    const int f = first_reaching(row_count_.data(), 0, top, row_minimum);
+    if (f >= 0 && top >= f + room) break;
+  }
+  while (bottom > top) {
+    const int start = std::max(top, bottom - kBandWidth);
+    project_box(frame, box, label, box.x0, box.x1, box.y0 + start,
+                box.y0 + bottom, gain_q8, thresholds, nullptr, 0,
+                band_count16_.data(), band_mass32_.data(),
+                row_count_.data() + start, row_mass_.data() + start);
+    bottom = start;
+    const int l = last_reaching(row_count_.data(), bottom, bh, row_minimum);
+    if (l >= 0 && bottom <= l - room) break;
+  }
+
+  // The interior was not filtered: its moving pixels are estimated from the
+  // coarse pass, a block's worth per moving block of the region.
+  uint32_t blocks = 0;
+  for (size_t i = 0; i < runs_.size(); i++) {
+    if (run_component_[i] != label) continue;
+    const uint8_t *a =
+        active_.data() + static_cast<size_t>(runs_[i].y) * blocks_x_;
+    for (int x = runs_[i].x0; x < runs_[i].x1; x++) blocks += a[x];
+  }
+  return blocks * kBlockSize * kBlockSize;
+}
+
+bool CameraMotion::measure_component(const ReldispPlane &frame,
+                                     const PixelBox &box, int label,
+                                     const MotionSettings &settings,
+                                     uint16_t gain_q8, Thresholds thresholds,
+                                     uint8_t *mask, int mask_stride,
+                                     ReldispRegion &region) {
+  const int w = width_, h = height_;
+  const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
+  column_count16_.assign(bw, 0);
+  column_mass32_.assign(bw, 0);
+  row_count_.assign(bh, 0);
+  row_mass_.assign(bh, 0.0f);
+
+  // A large region needs the full-resolution pass only near its edges,
+  // where its extremities are; a mask needs every pixel.
+  const bool banded = !mask && bw >= kBandedMinimum && bh >= kBandedMinimum;
+  const uint32_t moving =
+      banded ? project_bands(frame, box, label, settings, gain_q8, thresholds)
+             : project_box(frame, box, label, box.x0, box.x1, box.y0, box.y1,
+                           gain_q8, thresholds, mask, mask_stride,
+                           column_count16_.data(), column_mass32_.data(),
+                           row_count_.data(), row_mass_.data());
   if (moving < static_cast<uint32_t>(std::max(1, settings.min_area)))
     return false;
 
@@ -558,7 +711,7 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
     moving_columns += column_count_[x] >= settings.min_pixels;
   }
 
-  const int search_radius = r + 2;
+  const int search_radius = radius_ + 2;
   int first_column, last_column, first_row, last_row;
   double x0, x1, y0, y1;
   if (!profile_extremities(column_count_.data(), column_mass_.data(), bw,

@@ -28,6 +28,12 @@ struct MotionSettings {
 
 // Side of the coarse pass's blocks, in pixels.
 constexpr int kBlockSize = 4;
+// Regions at least this wide and tall are filtered at full resolution only
+// in bands of kBandWidth along their edges (deeper when the extremity lies
+// further in).
+constexpr int kBandedMinimum = 256;
+constexpr int kBandWidth = 32;
+
 // More regions than this in one camera are noise or texture, not objects:
 // the largest are kept.
 constexpr int kMaxRegions = RELDISP_MAX_REGIONS;
@@ -78,6 +84,22 @@ class CameraMotion {
   void coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
                    double block_threshold);
   void find_components(int merge_blocks, bool single_region);
+  // Filters, thresholds and projects columns [x0, x1) and rows [y0, y1) of
+  // a component's box: column sums go to column_count/column_mass (indexed
+  // from x0), row sums to row_count/row_mass (from y0) unless those are
+  // null.  Returns the moving pixels.
+  uint32_t project_box(const ReldispPlane &frame, const PixelBox &box,
+                       int label, int x0, int x1, int y0, int y1,
+                       uint16_t gain_q8, Thresholds thresholds, uint8_t *mask,
+                       int mask_stride, uint16_t *column_count,
+                       uint32_t *column_mass, int32_t *row_count,
+                       float *row_mass);
+  // The same for a large box, only in bands along its four edges, as deep
+  // as its extremities need; returns the moving pixels as estimated from
+  // the coarse pass.
+  uint32_t project_bands(const ReldispPlane &frame, const PixelBox &box,
+                         int label, const MotionSettings &settings,
+                         uint16_t gain_q8, Thresholds thresholds);
   bool measure_component(const ReldispPlane &frame, const PixelBox &box,
                          int label, const MotionSettings &settings,
                          uint16_t gain_q8, Thresholds thresholds, uint8_t *mask,
@@ -105,6 +127,8 @@ class CameraMotion {
   int blocks_y_ = 0;
   std::vector<uint32_t> block_sums_;
   std::vector<uint8_t> active_;
+  std::vector<uint8_t> row_active_;  // per block row: any block moves
+  std::vector<uint8_t> grown_any_;   // per block row: any grown block
   std::vector<uint8_t> grown_;
   std::vector<uint8_t> grown_rows_;  // grown along rows only
   struct Run {
@@ -127,6 +151,8 @@ class CameraMotion {
   std::vector<uint16_t> filtered_row_;
   std::vector<uint8_t> mask_row_;
   std::vector<uint16_t> column_count16_;
+  std::vector<uint16_t> band_count16_;  // column sums of row bands, unused
+  std::vector<uint32_t> band_mass32_;
   std::vector<uint32_t> column_mass32_;
   std::vector<int32_t> column_count_;
   std::vector<float> column_mass_;
