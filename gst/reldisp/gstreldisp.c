@@ -1843,7 +1843,9 @@ annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
     gchar vertical[48] = "", toe_in[48] = "";
 
     if (alignment->vertical_offset_known)
+      /* No "-0.0" for straight cameras. */
       g_snprintf (vertical, sizeof (vertical), "vertical offset %.1fpx ",
+          fabs (alignment->vertical_offset) < 0.05 ? 0.0 :
           alignment->vertical_offset);
     if (alignment->toe_in_known)
       g_snprintf (toe_in, sizeof (toe_in), "toe-in %.1fpx",
