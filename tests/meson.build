@@ -32,6 +32,8 @@ example_tests = {
     [examples_dir / 'python/plot-distance.py', '--no-live', '--frames', '60',
      '--png', meson.current_build_dir() / 'plot-distance.png',
      '--csv', meson.current_build_dir() / 'plot-distance.csv']],
+  'python-calibrate' : [python3,
+    [examples_dir / 'python/calibrate.py', '--frames', '90', '--check']],
   'launch-scripts' : [sh,
     [meson.current_source_dir() / 'examples/launch-scripts.sh', examples_dir,
      meson.current_build_dir() / 'launch-scripts']],
