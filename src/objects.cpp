@@ -74,11 +74,11 @@ constexpr double kSameDepthGap = 5.0;
 constexpr size_t kVerticalWindow = 64;
 constexpr uint32_t kMinimumVerticalSamples = 8;
 
-// A mover's disparity-against-height line gives the toe-in intercept once it
-// has this many samples over at least this ratio of apparent sizes.
-constexpr double kToeInMinimumSamples = 30;
-constexpr double kToeInMinimumRange = 1.25;
-constexpr size_t kToeInHistory = 16;
+// The far movers: a low percentile of the disparities of recent objects,
+// known once enough have been seen.
+constexpr size_t kFarWindow = 256;
+constexpr uint32_t kFarMinimumSamples = 60;
+constexpr double kFarPercentile = 0.05;
 
 double smoothing_factor(double cutoff_hz, double dt) {
   const double tau = 1.0 / (2.0 * kPi * cutoff_hz);
@@ -316,52 +316,29 @@ void ObjectTracker::reset() {
   have_time_ = false;
 }
 
-void ObjectTracker::add_toe_in_sample(Track &t, const ReldispObject &o) {
-  const ReldispCameraMotion &l = o.left, &r = o.right;
-  if (!o.valid || l.top_at_border || l.bottom_at_border || r.top_at_border ||
-      r.bottom_at_border)
-    return;
-  const double h = 0.5 * ((l.y1 - l.y0) + (r.y1 - r.y0));
-  if (h <= 0.0) return;
-  t.n += 1;
-  t.sh += h;
-  t.sd += o.raw_disparity;
-  t.shh += h * h;
-  t.shd += h * o.raw_disparity;
-  t.min_h = t.n == 1 ? h : std::min(t.min_h, h);
-  t.max_h = t.n == 1 ? h : std::max(t.max_h, h);
-}
-
-namespace {
-
-bool toe_in_intercept(double n, double sh, double sd, double shh, double shd,
-                      double min_h, double max_h, double &intercept) {
-  if (n < kToeInMinimumSamples || max_h < kToeInMinimumRange * min_h)
-    return false;
-  const double det = n * shh - sh * sh;
-  if (!(det > 0.0)) return false;
-  const double slope = (n * shd - sh * sd) / det;
-  intercept = (sd - slope * sh) / n;
-  // Disparity grows with apparent size for anything real.
-  return slope > 0.0 && std::isfinite(intercept);
-}
-
-}  // namespace
-
-void ObjectTracker::refresh_toe_in(ReldispAlignment &alignment) {
-  std::vector<double> estimates = toe_in_estimates_;
-  uint32_t samples = 0;
-  for (const Track &t : tracks_) {
-    double c;
-    if (toe_in_intercept(t.n, t.sh, t.sd, t.shh, t.shd, t.min_h, t.max_h, c)) {
-      estimates.push_back(c);
-      samples += static_cast<uint32_t>(t.n);
-    }
+void ObjectTracker::refresh_far_movers(const ReldispObject *objects,
+                                       uint32_t n_objects,
+                                       ReldispAlignment &alignment) {
+  far_disparities_.resize(kFarWindow);
+  for (uint32_t k = 0; k < n_objects; k++) {
+    if (!objects[k].valid) continue;
+    far_disparities_[far_next_] = objects[k].raw_disparity;
+    far_next_ = (far_next_ + 1) % kFarWindow;
+    far_samples_++;
   }
-  alignment.toe_in_known = !estimates.empty();
-  alignment.toe_in_disparity = median_of(estimates);
-  alignment.toe_in_samples =
-      samples + static_cast<uint32_t>(toe_in_estimates_.size());
+  const size_t held = std::min<size_t>(far_samples_, kFarWindow);
+  alignment.far_samples = far_samples_;
+  alignment.far_known = far_samples_ >= kFarMinimumSamples;
+  if (!held) {
+    alignment.far_disparity = 0.0;
+    return;
+  }
+  std::vector<double> v(
+      far_disparities_.begin(),
+      far_disparities_.begin() + static_cast<ptrdiff_t>(held));
+  const size_t at = static_cast<size_t>(kFarPercentile * (held - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<ptrdiff_t>(at), v.end());
+  alignment.far_disparity = v[at];
 }
 
 void ObjectTracker::update(const ReldispParams &params, int width,
@@ -515,7 +492,6 @@ void ObjectTracker::update(const ReldispParams &params, int width,
         reldisp_distance_from_disparity(&params, width, o.disparity,
                                         &o.relative_distance, &o.distance);
       }
-      add_toe_in_sample(t, o);
     }
     t.missed = 0;
     t.age++;
@@ -523,21 +499,12 @@ void ObjectTracker::update(const ReldispParams &params, int width,
     o.age = t.age;
   }
 
-  // Tracks gone for too long leave; what they said about toe-in stays.
-  for (size_t i = 0; i < tracks_.size();) {
-    Track &t = tracks_[i];
-    if (t.missed * dt <= kTrackLifetimeSeconds) {
-      i++;
-      continue;
-    }
-    double c;
-    if (toe_in_intercept(t.n, t.sh, t.sd, t.shh, t.shd, t.min_h, t.max_h, c)) {
-      if (toe_in_estimates_.size() >= kToeInHistory)
-        toe_in_estimates_.erase(toe_in_estimates_.begin());
-      toe_in_estimates_.push_back(c);
-    }
-    tracks_.erase(tracks_.begin() + static_cast<ptrdiff_t>(i));
-  }
+  // Tracks gone for too long leave.
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [dt](const Track &t) {
+                                 return t.missed * dt > kTrackLifetimeSeconds;
+                               }),
+                tracks_.end());
 
   // The vertical offset from every valid object's edges clear of a border.
   vertical_offsets_.resize(kVerticalWindow);
@@ -560,7 +527,7 @@ void ObjectTracker::update(const ReldispParams &params, int width,
   alignment.vertical_offset = median_of(std::vector<double>(
       vertical_offsets_.begin(),
       vertical_offsets_.begin() + static_cast<ptrdiff_t>(held)));
-  refresh_toe_in(alignment);
+  refresh_far_movers(objects, n_objects, alignment);
 }
 
 }  // namespace reldisp

@@ -67,11 +67,9 @@ class ObjectTracker {
     double disparity_speed;  // px/s
     bool has_disparity;
     OneEuroFilter smoother;
-    // Disparity against apparent height, for the toe-in intercept.
-    double n, sh, sd, shh, shd, min_h, max_h;
   };
-  void add_toe_in_sample(Track &t, const ReldispObject &o);
-  void refresh_toe_in(ReldispAlignment &alignment);
+  void refresh_far_movers(const ReldispObject *objects, uint32_t n_objects,
+                          ReldispAlignment &alignment);
 
   std::vector<Track> tracks_;
   uint32_t next_id_ = 1;
@@ -80,7 +78,9 @@ class ObjectTracker {
   std::vector<double> vertical_offsets_;  // a ring of recent samples
   size_t vertical_next_ = 0;
   uint32_t vertical_samples_ = 0;
-  std::vector<double> toe_in_estimates_;  // from tracks that qualified
+  std::vector<double> far_disparities_;  // a ring of recent disparities
+  size_t far_next_ = 0;
+  uint32_t far_samples_ = 0;
 };
 
 }  // namespace reldisp

@@ -224,14 +224,15 @@ typedef struct
   int vertical_offset_known;
   double vertical_offset;
   uint32_t vertical_offset_samples;
-  /* The disparity an object at infinity shows (px, negative when the
-   * cameras toe in): the intercept of disparity against the apparent height
-   * of tracked movers, which is proportional to 1 / distance too.  Known
-   * once a mover has been followed over enough of a range of distances.
-   * -toe_in_disparity is what disparity_offset should be. */
-  int toe_in_known;
-  double toe_in_disparity;
-  uint32_t toe_in_samples;
+  /* The disparity of the farthest movers seen: the 5th percentile of the
+   * last 256 valid objects' disparities, known after 60.  A point at
+   * infinity shows at most this, so a negative value means the cameras toe
+   * in by at least that much (-far_disparity is then the least
+   * disparity_offset that makes every mover's distance finite); with far
+   * movers (a street, a hall) it approaches the toe-in itself. */
+  int far_known;
+  double far_disparity;
+  uint32_t far_samples;
 } ReldispAlignment;
 
 typedef struct

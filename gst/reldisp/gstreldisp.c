@@ -66,8 +66,9 @@
  *   `distance` (when known), `vertical-offset`, `left-box` and `right-box`
  * - `left-unmatched`, `right-unmatched` (guint): moving regions of one
  *   camera that nothing in the other matched
- * - `vertical-offset-estimate`, `toe-in-disparity` (gdouble): running
- *   estimates of the cameras' alignment, once known
+ * - `vertical-offset-estimate`, `far-disparity` (gdouble): running
+ *   estimates of the cameras' alignment, once known (the vertical offset;
+ *   the disparity of the farthest movers, negative for toed-in cameras)
  *
  * The top-level measurement fields describe the nearest valid object.
  * With #GstRelDisp:separate-objects off, all of a camera's motion is one
@@ -1475,9 +1476,9 @@ structure_of_result (const ReldispResult * result, const FrameTimes * times,
   if (alignment->vertical_offset_known)
     gst_structure_set (s, "vertical-offset-estimate", G_TYPE_DOUBLE,
         alignment->vertical_offset, NULL);
-  if (alignment->toe_in_known)
-    gst_structure_set (s, "toe-in-disparity", G_TYPE_DOUBLE,
-        alignment->toe_in_disparity, NULL);
+  if (alignment->far_known)
+    gst_structure_set (s, "far-disparity", G_TYPE_DOUBLE,
+        alignment->far_disparity, NULL);
 
   g_value_init (&objects, GST_TYPE_LIST);
   for (i = 0; i < result->n_objects; i++) {
@@ -1692,8 +1693,8 @@ attach_metas (GstBuffer * outbuf, const ReldispResult * result,
       object_of_result (&result->objects[i], has_distance, &meta->objects[i]);
     meta->vertical_offset_known = result->alignment.vertical_offset_known;
     meta->vertical_offset_estimate = result->alignment.vertical_offset;
-    meta->toe_in_known = result->alignment.toe_in_known;
-    meta->toe_in_disparity = result->alignment.toe_in_disparity;
+    meta->far_known = result->alignment.far_known;
+    meta->far_disparity = result->alignment.far_disparity;
     for (c = 0; c < 2; c++) {
       const ReldispCameraMotion *m = box_of (result, o, c);
       gdouble *box = c == 0 ? meta->left_box : meta->right_box;
@@ -1837,9 +1838,11 @@ annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
   reldisp_canvas_label (canvas, x_offset + 4, 4, label, scale, COLOUR_TEXT,
       COLOUR_BACKING);
 
-  /* How the cameras are mounted, once known: what to straighten. */
-  if (camera == RELDISP_CAMERA_LEFT && (alignment->vertical_offset_known ||
-          alignment->toe_in_known)) {
+  /* How the cameras are mounted, once known: what to straighten.  Toe-in
+   * is certain (and at least this much) only when even the farthest movers
+   * show a negative disparity. */
+  if (camera == RELDISP_CAMERA_LEFT) {
+    gboolean toed_in = alignment->far_known && alignment->far_disparity < 0.0;
     gchar vertical[48] = "", toe_in[48] = "";
 
     if (alignment->vertical_offset_known)
@@ -1847,12 +1850,14 @@ annotate_view (const ReldispCanvas * canvas, const ReldispResult * result,
       g_snprintf (vertical, sizeof (vertical), "vertical offset %.1fpx ",
           fabs (alignment->vertical_offset) < 0.05 ? 0.0 :
           alignment->vertical_offset);
-    if (alignment->toe_in_known)
-      g_snprintf (toe_in, sizeof (toe_in), "toe-in %.1fpx",
-          -alignment->toe_in_disparity);
-    g_snprintf (label, sizeof (label), "%s%s", vertical, toe_in);
-    reldisp_canvas_label (canvas, x_offset + 4, height - line_height - 4,
-        label, scale, COLOUR_TEXT, COLOUR_BACKING);
+    if (toed_in)
+      g_snprintf (toe_in, sizeof (toe_in), "toe-in >= %.1fpx",
+          -alignment->far_disparity);
+    if (vertical[0] || toe_in[0]) {
+      g_snprintf (label, sizeof (label), "%s%s", vertical, toe_in);
+      reldisp_canvas_label (canvas, x_offset + 4, height - line_height - 4,
+          label, scale, COLOUR_TEXT, COLOUR_BACKING);
+    }
   }
 }
 

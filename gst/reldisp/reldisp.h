@@ -115,9 +115,10 @@ typedef struct
  * @vertical_offset_known: @vertical_offset_estimate is set
  * @vertical_offset_estimate: running estimate of how much lower the left
  *   picture lies than the right one (px), from the objects so far
- * @toe_in_known: @toe_in_disparity is set
- * @toe_in_disparity: running estimate of the disparity of a point at
- *   infinity (px; negative when the cameras toe in)
+ * @far_known: @far_disparity is set
+ * @far_disparity: the disparity of the farthest movers seen (px); a point
+ *   at infinity shows at most this, so a negative value means the cameras
+ *   toe in by at least that much
  *
  * Values are those of the reldisp element message for the same frame.
  */
@@ -153,8 +154,8 @@ struct _GstRelDispMeta
 
   gboolean vertical_offset_known;
   gdouble vertical_offset_estimate;
-  gboolean toe_in_known;
-  gdouble toe_in_disparity;
+  gboolean far_known;
+  gdouble far_disparity;
 
   /*< private >*/
   gpointer _gst_reserved[GST_PADDING_LARGE];

@@ -47,6 +47,7 @@ objects_test = executable('test-objects',
 foreach case : [
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
+    'far-disparity',
   ]
   test('objects/' + case, objects_test,
     args : ['--tap', '-p', '/objects/' + case],

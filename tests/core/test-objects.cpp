@@ -453,6 +453,31 @@ void test_vertical_offset_estimate() {
       1.0);
 }
 
+// Toed-in cameras (2 degrees) and a mover at 5 m: even the farthest mover's
+// disparity is negative, so the toe-in is certain, and the estimate is that
+// disparity.
+void test_far_disparity() {
+  ReldispSceneParams scene = scene_params(RELDISP_SCENARIO_STAND);
+  scene.convergence = 2.0;
+  scene.distance = 5.0;
+  Run run(scene, analyzer_params());
+  run.play(4.0);
+  std::vector<double> truth;
+  for (const Frame &f : run.frames)
+    truth.push_back(f.truth.figures[0].disparity);
+  const ReldispAlignment &al = run.frames.back().result.alignment;
+  g_test_message("far disparity %.2f px from %u samples (truth %.2f px)",
+                 al.far_disparity, al.far_samples, median(truth));
+  g_assert_true(al.far_known);
+  g_assert_cmpfloat(al.far_disparity, <, 0.0);
+  g_assert_cmpfloat(std::fabs(al.far_disparity - median(truth)), <=, 1.5);
+
+  Run parallel(scene_params(RELDISP_SCENARIO_STAND), analyzer_params());
+  parallel.play(4.0);
+  g_assert_cmpfloat(parallel.frames.back().result.alignment.far_disparity, >,
+                    0.0);
+}
+
 // A region seen by one camera only (the other view has nothing there) is
 // reported unmatched, not paired with something else.
 void test_unmatched_region() {
@@ -501,5 +526,6 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/vertical-offset-estimate",
                   test_vertical_offset_estimate);
   g_test_add_func("/objects/unmatched-region", test_unmatched_region);
+  g_test_add_func("/objects/far-disparity", test_far_disparity);
   return g_test_run();
 }
