@@ -574,25 +574,15 @@ namespace {
 
 // The index of the first (last) entry of count[from, to) reaching minimum,
 // or -1.
-int first_reaching(const uint16_t *count, int from, int to, int minimum) {
+template <typename Count>
+int first_reaching(const Count *count, int from, int to, int minimum) {
   for (int i = from; i < to; i++)
     if (count[i] >= minimum) return i;
   return -1;
 }
 
-int last_reaching(const uint16_t *count, int from, int to, int minimum) {
-  for (int i = to - 1; i >= from; i--)
-    if (count[i] >= minimum) return i;
-  return -1;
-}
-
-int first_reaching(const int32_t *count, int from, int to, int minimum) {
-  for (int i = from; i < to; i++)
-    if (count[i] >= minimum) return i;
-  return -1;
-}
-
-int last_reaching(const int32_t *count, int from, int to, int minimum) {
+template <typename Count>
+int last_reaching(const Count *count, int from, int to, int minimum) {
   for (int i = to - 1; i >= from; i--)
     if (count[i] >= minimum) return i;
   return -1;
@@ -851,28 +841,42 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   if (regions.empty()) return;
 
   // The camera's motion is the union of its regions.
+  const ReldispRegion all = region_union(regions.data(), regions.size());
   out.motion = 1;
-  out.x0 = out.y0 = HUGE_VAL;
-  out.x1 = out.y1 = -HUGE_VAL;
-  for (const ReldispRegion &g : regions) {
-    out.moving_pixels += g.moving_pixels;
-    if (g.x0 < out.x0) {
-      out.x0 = g.x0;
-      out.left_at_border = g.left_at_border;
+  out.x0 = all.x0;
+  out.y0 = all.y0;
+  out.x1 = all.x1;
+  out.y1 = all.y1;
+  out.moving_pixels = all.moving_pixels;
+  out.left_at_border = all.left_at_border;
+  out.right_at_border = all.right_at_border;
+  out.top_at_border = all.top_at_border;
+  out.bottom_at_border = all.bottom_at_border;
+}
+
+ReldispRegion region_union(const ReldispRegion *regions, size_t n) {
+  ReldispRegion u = regions[0];
+  for (size_t k = 1; k < n; k++) {
+    const ReldispRegion &g = regions[k];
+    if (g.x0 < u.x0) {
+      u.x0 = g.x0;
+      u.left_at_border = g.left_at_border;
     }
-    if (g.x1 > out.x1) {
-      out.x1 = g.x1;
-      out.right_at_border = g.right_at_border;
+    if (g.x1 > u.x1) {
+      u.x1 = g.x1;
+      u.right_at_border = g.right_at_border;
     }
-    if (g.y0 < out.y0) {
-      out.y0 = g.y0;
-      out.top_at_border = g.top_at_border;
+    if (g.y0 < u.y0) {
+      u.y0 = g.y0;
+      u.top_at_border = g.top_at_border;
     }
-    if (g.y1 > out.y1) {
-      out.y1 = g.y1;
-      out.bottom_at_border = g.bottom_at_border;
+    if (g.y1 > u.y1) {
+      u.y1 = g.y1;
+      u.bottom_at_border = g.bottom_at_border;
     }
+    u.moving_pixels += g.moving_pixels;
   }
+  return u;
 }
 
 }  // namespace reldisp

@@ -8,6 +8,7 @@
 
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -159,6 +160,10 @@ class CameraMotion {
   std::vector<int32_t> row_count_;
   std::vector<float> row_mass_;
 };
+
+// The box around regions[0, n) (n >= 1), with the border flags of the
+// regions that bound it and their moving pixels summed.
+ReldispRegion region_union(const ReldispRegion *regions, size_t n);
 
 // The filter's radius and its weights quantised to the given sum.
 int filter_radius(double sigma);

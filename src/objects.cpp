@@ -8,6 +8,8 @@
 #include <cstring>
 #include <utility>
 
+#include "camera-motion.hpp"
+
 namespace reldisp {
 
 namespace {
@@ -126,24 +128,7 @@ namespace {
 // The union of regions [first, first + n) of one camera: one object seen in
 // pieces.
 ReldispRegion union_of(const ReldispRegion *regions, int first, int n) {
-  ReldispRegion u = regions[first];
-  for (int k = first + 1; k < first + n; k++) {
-    const ReldispRegion &g = regions[k];
-    if (g.x1 > u.x1) {
-      u.x1 = g.x1;
-      u.right_at_border = g.right_at_border;
-    }
-    if (g.y0 < u.y0) {
-      u.y0 = g.y0;
-      u.top_at_border = g.top_at_border;
-    }
-    if (g.y1 > u.y1) {
-      u.y1 = g.y1;
-      u.bottom_at_border = g.bottom_at_border;
-    }
-    u.moving_pixels += g.moving_pixels;
-  }
-  return u;
+  return region_union(regions + first, static_cast<size_t>(n));
 }
 
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
