@@ -28,7 +28,7 @@ constexpr double kMinimumAutomaticThreshold = 4.0;
 
 // Enough rows for a stable median at any frame size, few enough to cost a
 // small fraction of the main pass.
-constexpr int kNoiseSampleTargetPixels = 1 << 12;
+constexpr int kNoiseSampleTargetPixels = 1 << 11;
 
 // Below this the two frames have the same brightness: no compensation, the
 // difference stays exact.
