@@ -318,6 +318,39 @@ GST_START_TEST (test_vertical_offset_estimate)
 
 GST_END_TEST;
 
+/* A combination no single property range can refuse: an ERROR that names
+ * it, not a crash or a silent default. */
+GST_START_TEST (test_disparity_range_contradiction)
+{
+  gchar *desc = stereo_pipeline ("walk", "", 10,
+      "min-disparity=50 max-disparity=10");
+  GstElement *pipeline = gst_parse_launch (desc, NULL);
+  GstBus *bus = gst_element_get_bus (pipeline);
+  GstMessage *msg;
+  GError *err = NULL;
+  gchar *debug = NULL;
+
+  fail_unless (gst_element_set_state (pipeline, GST_STATE_PLAYING) !=
+      GST_STATE_CHANGE_FAILURE);
+  msg = gst_bus_timed_pop_filtered (bus, 30 * GST_SECOND,
+      GST_MESSAGE_ERROR | GST_MESSAGE_EOS);
+  fail_unless (msg != NULL && GST_MESSAGE_TYPE (msg) == GST_MESSAGE_ERROR);
+  gst_message_parse_error (msg, &err, &debug);
+  fail_unless (strstr (err->message, "max_disparity") != NULL, "%s",
+      err->message);
+  fail_unless (strstr (debug, "reldisp_analyzer_set_params") != NULL, "%s",
+      debug);
+  g_error_free (err);
+  g_free (debug);
+  gst_message_unref (msg);
+  gst_element_set_state (pipeline, GST_STATE_NULL);
+  gst_object_unref (bus);
+  gst_object_unref (pipeline);
+  g_free (desc);
+}
+
+GST_END_TEST;
+
 static Suite *
 reldisp_objects_suite (void)
 {
@@ -330,6 +363,7 @@ reldisp_objects_suite (void)
   tcase_add_test (tc, test_max_objects_and_paper_mode);
   tcase_add_test (tc, test_calibrate_signal);
   tcase_add_test (tc, test_vertical_offset_estimate);
+  tcase_add_test (tc, test_disparity_range_contradiction);
   return s;
 }
 
