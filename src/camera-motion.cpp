@@ -536,27 +536,35 @@ uint32_t CameraMotion::project_box(const ReldispPlane &frame,
       const int j = std::clamp(y + k, 0, h - 1);
       rows[k + r] = ring_.data() + static_cast<size_t>(j % taps) * bw;
     }
-    uint16_t *filtered = filtered_row_.data();
-    kernels::filter_column(rows, kernel_v_.data(), taps, bw, filtered);
-    if (box.shared) {
-      // Pixels of another region in this box are not this region's.
-      const uint16_t *labels = pixel_labels_.data() +
-                               static_cast<size_t>(y / kBlockSize) * blocks_x_;
-      for (int i = 0; i < bw; i++)
-        if (labels[(x0 + i) / kBlockSize] != label) filtered[i] = 0;
-    }
-
     const uint8_t *raw =
         raw_ring_.data() + static_cast<size_t>(y % taps) * padded_width + r;
-    uint8_t *mask_row =
-        mask
-            ? (box.shared ? mask_row_.data()
-                          : mask + static_cast<ptrdiff_t>(y) * mask_stride + x0)
-            : nullptr;
+    uint16_t *filtered = filtered_row_.data();
     uint32_t mass = 0;
-    const int count = kernels::threshold_and_project(
-        filtered, raw, bw, thresholds.filtered_q8, thresholds.raw_minimum,
-        column_count, column_mass, &mass, mask_row);
+    int count;
+    if (!box.shared && !mask) {
+      // The common case in one pass: no pixel to take away, no mask.
+      count = kernels::filter_column_and_project(
+          rows, kernel_v_.data(), taps, raw, bw, thresholds.filtered_q8,
+          thresholds.raw_minimum, column_count, column_mass, &mass, filtered);
+    } else {
+      kernels::filter_column(rows, kernel_v_.data(), taps, bw, filtered);
+      if (box.shared) {
+        // Pixels of another region in this box are not this region's.
+        const uint16_t *labels =
+            pixel_labels_.data() +
+            static_cast<size_t>(y / kBlockSize) * blocks_x_;
+        for (int i = 0; i < bw; i++)
+          if (labels[(x0 + i) / kBlockSize] != label) filtered[i] = 0;
+      }
+      uint8_t *mask_row =
+          mask ? (box.shared
+                      ? mask_row_.data()
+                      : mask + static_cast<ptrdiff_t>(y) * mask_stride + x0)
+               : nullptr;
+      count = kernels::threshold_and_project(
+          filtered, raw, bw, thresholds.filtered_q8, thresholds.raw_minimum,
+          column_count, column_mass, &mass, mask_row);
+    }
     if (mask && box.shared) {
       uint8_t *out = mask + static_cast<ptrdiff_t>(y) * mask_stride + x0;
       for (int i = 0; i < bw; i++) out[i] |= mask_row_[i];

@@ -212,6 +212,74 @@ int threshold_and_project(const uint16_t *__restrict filtered,
   return static_cast<int>(count);
 }
 
+namespace {
+
+template <int R>
+int filter_column_and_project_fixed(const uint16_t *const *rows,
+                                    const uint16_t *__restrict weights,
+                                    const uint8_t *__restrict raw, int width,
+                                    uint16_t threshold, uint8_t raw_minimum,
+                                    uint16_t *__restrict column_count,
+                                    uint32_t *__restrict column_mass,
+                                    uint32_t *row_mass) {
+  uint16_t w[R + 1];
+  const uint16_t *above[R + 1], *below[R + 1];
+  for (int k = 0; k <= R; k++) {
+    w[k] = weights[R + k];
+    above[k] = rows[R - k];
+    below[k] = rows[R + k];
+  }
+  uint32_t count = 0, mass = 0;
+  for (int x = 0; x < width; x++) {
+    uint16_t v = static_cast<uint16_t>(w[0] * below[0][x]);
+    for (int k = 1; k <= R; k++)
+      v = static_cast<uint16_t>(v + w[k] * (above[k][x] + below[k][x]));
+    const uint16_t is_above = v > threshold;
+    const uint16_t moving = is_above & (raw[x] >= raw_minimum);
+    const uint32_t kept = is_above ? v : 0;
+    column_count[x] = static_cast<uint16_t>(column_count[x] + moving);
+    column_mass[x] += kept;
+    count += moving;
+    mass += kept;
+  }
+  *row_mass = mass;
+  return static_cast<int>(count);
+}
+
+}  // namespace
+
+int filter_column_and_project(const uint16_t *const *rows,
+                              const uint16_t *__restrict weights, int taps,
+                              const uint8_t *__restrict raw, int width,
+                              uint16_t threshold, uint8_t raw_minimum,
+                              uint16_t *__restrict column_count,
+                              uint32_t *__restrict column_mass,
+                              uint32_t *row_mass, uint16_t *scratch) {
+  switch (taps) {
+    case 3:
+      return filter_column_and_project_fixed<1>(
+          rows, weights, raw, width, threshold, raw_minimum, column_count,
+          column_mass, row_mass);
+    case 5:
+      return filter_column_and_project_fixed<2>(
+          rows, weights, raw, width, threshold, raw_minimum, column_count,
+          column_mass, row_mass);
+    case 7:
+      return filter_column_and_project_fixed<3>(
+          rows, weights, raw, width, threshold, raw_minimum, column_count,
+          column_mass, row_mass);
+    case 9:
+      return filter_column_and_project_fixed<4>(
+          rows, weights, raw, width, threshold, raw_minimum, column_count,
+          column_mass, row_mass);
+    default:
+      break;
+  }
+  filter_column(rows, weights, taps, width, scratch);
+  return threshold_and_project(scratch, raw, width, threshold, raw_minimum,
+                               column_count, column_mass, row_mass, nullptr);
+}
+
 }  // namespace RELDISP_KERNELS_VARIANT
 }  // namespace kernels
 }  // namespace reldisp

@@ -19,6 +19,10 @@ namespace kernels {
   int threshold_and_project(const uint16_t *, const uint8_t *, int, uint16_t,  \
                             uint8_t, uint16_t *, uint32_t *, uint32_t *,       \
                             uint8_t *);                                        \
+  int filter_column_and_project(const uint16_t *const *, const uint16_t *,     \
+                                int, const uint8_t *, int, uint16_t, uint8_t,  \
+                                uint16_t *, uint32_t *, uint32_t *,            \
+                                uint16_t *);                                   \
   }
 
 RELDISP_DECLARE_VARIANT(baseline)
@@ -72,6 +76,17 @@ int threshold_and_project(const uint16_t *filtered, const uint8_t *raw,
   return RELDISP_DISPATCH(threshold_and_project(filtered, raw, width, threshold,
                                                 raw_minimum, column_count,
                                                 column_mass, row_mass, mask));
+}
+
+int filter_column_and_project(const uint16_t *const *rows,
+                              const uint16_t *weights, int taps,
+                              const uint8_t *raw, int width, uint16_t threshold,
+                              uint8_t raw_minimum, uint16_t *column_count,
+                              uint32_t *column_mass, uint32_t *row_mass,
+                              uint16_t *scratch) {
+  return RELDISP_DISPATCH(filter_column_and_project(
+      rows, weights, taps, raw, width, threshold, raw_minimum, column_count,
+      column_mass, row_mass, scratch));
 }
 
 }  // namespace kernels

@@ -50,5 +50,15 @@ int threshold_and_project(const uint16_t *filtered, const uint8_t *raw,
                           uint16_t *column_count, uint32_t *column_mass,
                           uint32_t *row_mass, uint8_t *mask);
 
+// filter_column() and threshold_and_project() in one pass, without a mask
+// and without the filtered row in memory (scratch, width entries, is used
+// only for radii without a fixed-size version).
+int filter_column_and_project(const uint16_t *const *rows,
+                              const uint16_t *weights, int taps,
+                              const uint8_t *raw, int width, uint16_t threshold,
+                              uint8_t raw_minimum, uint16_t *column_count,
+                              uint32_t *column_mass, uint32_t *row_mass,
+                              uint16_t *scratch);
+
 }  // namespace kernels
 }  // namespace reldisp
