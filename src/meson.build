@@ -7,14 +7,17 @@ reldisp_core_sources = files(
   'motion-kernels.cpp',
   'motion-kernels-baseline.cpp',
 )
-core_cpp_args = ['-DRELDISP_CORE_COMPILATION', '-O3']
+# The copy in the coarse pass stays fused with the difference it is read
+# for, instead of being split out into a memcpy() of the same row.
+kernel_args = ['-O3'] + cxx.get_supported_arguments('-fno-tree-loop-distribute-patterns')
+core_cpp_args = ['-DRELDISP_CORE_COMPILATION'] + kernel_args
 core_objects = []
 
 # The same kernels for AVX2, chosen at run time where the processor has it.
 if host_machine.cpu_family() == 'x86_64' and cxx.has_argument('-mavx2')
   kernels_avx2 = static_library('reldisp-kernels-avx2',
     files('motion-kernels-avx2.cpp'),
-    cpp_args : ['-O3', '-mavx2'],
+    cpp_args : kernel_args + ['-mavx2'],
     gnu_symbol_visibility : 'hidden',
     pic : true,
   )
