@@ -6,7 +6,10 @@
 // One thread, frames rendered before timing, the three methods interleaved
 // in each repetition so that their ratios hold on a noisy machine.
 //
-//   bench-core [--reps N] [--pairs N]
+// A fourth line times the core on the first pair repeated (nothing moving),
+// the least it costs.  --only-core times nothing else, for a profiler.
+//
+//   bench-core [--reps N] [--pairs N] [--only-core]
 
 #include <algorithm>
 #include <chrono>
@@ -14,12 +17,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "reldisp-core.h"
 #include "synthetic-stereo.hpp"
@@ -59,11 +61,14 @@ struct Naive {
   cv::Mat diff, blurred, mask, column_max;
   double checksum = 0;
 
-  void camera(const synthetic::Image &previous, const synthetic::Image &current) {
+  void camera(const synthetic::Image &previous,
+              const synthetic::Image &current) {
     const cv::Mat a(current.height, current.width, CV_8UC1,
-                    const_cast<uint8_t *>(current.pixels.data()), current.stride);
+                    const_cast<uint8_t *>(current.pixels.data()),
+                    current.stride);
     const cv::Mat b(previous.height, previous.width, CV_8UC1,
-                    const_cast<uint8_t *>(previous.pixels.data()), previous.stride);
+                    const_cast<uint8_t *>(previous.pixels.data()),
+                    previous.stride);
     cv::absdiff(a, b, diff);
     cv::GaussianBlur(diff, blurred, cv::Size(5, 5), 1.0);
     cv::threshold(blurred, mask, 12, 255, cv::THRESH_BINARY);
@@ -89,7 +94,7 @@ struct Figures {
   std::vector<double> per_pair_ms;
 };
 
-void run_size(int width, int height, int reps, int pairs) {
+void run_size(int width, int height, int reps, int pairs, bool only_core) {
   const int frames = 16;
   const Sequence seq = render_sequence(width, height, frames);
   ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
@@ -107,6 +112,15 @@ void run_size(int width, int height, int reps, int pairs) {
     reldisp_analyzer_process(analyzer, &pl, &pr, timestamp += 33333333,
                              &result);
   };
+  ReldispAnalyzer *still_analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  int64_t still_timestamp = 0;
+  auto still = [&](int) {
+    const auto &l = seq.left[0], &r = seq.right[0];
+    const ReldispPlane pl{l.pixels.data(), width, height, l.stride};
+    const ReldispPlane pr{r.pixels.data(), width, height, r.stride};
+    reldisp_analyzer_process(still_analyzer, &pl, &pr,
+                             still_timestamp += 33333333, &result);
+  };
   auto opencv = [&](int i) {
     naive.camera(seq.left[(i + frames - 1) % frames], seq.left[i % frames]);
     naive.camera(seq.right[(i + frames - 1) % frames], seq.right[i % frames]);
@@ -121,11 +135,13 @@ void run_size(int width, int height, int reps, int pairs) {
 
   std::vector<Figures> figures = {{"reldisp core", {}},
                                   {"naive OpenCV composition", {}},
-                                  {"memcpy of both frames (floor)", {}}};
-  const std::function<void(int)> methods[] = {core, opencv, floor};
+                                  {"memcpy of both frames (floor)", {}},
+                                  {"reldisp core, nothing moving", {}}};
+  const std::function<void(int)> methods[] = {core, opencv, floor, still};
+  const size_t n_methods = only_core ? 1 : 4;
   for (int i = 0; i < frames; i++) core(i);  // warm up, allocate
   for (int rep = 0; rep < reps; rep++) {
-    for (size_t m = 0; m < 3; m++) {
+    for (size_t m = 0; m < n_methods; m++) {
       for (int i = 0; i < frames; i++) methods[m](i);
       const auto t0 = Clock::now();
       for (int i = 0; i < pairs; i++) methods[m](i);
@@ -135,22 +151,28 @@ void run_size(int width, int height, int reps, int pairs) {
     }
   }
   reldisp_analyzer_free(analyzer);
+  reldisp_analyzer_free(still_analyzer);
+  figures.resize(n_methods);
 
   std::printf("\n%dx%d GRAY8, %d repetitions of %d stereo pairs\n", width,
               height, reps, pairs);
-  std::printf("| method | median ms/pair | min | max |\n| --- | --- | --- | --- |\n");
+  std::printf(
+      "| method | median ms/pair | min | max |\n| --- | --- | --- | --- |\n");
   for (const Figures &f : figures) {
     const auto [lo, hi] =
         std::minmax_element(f.per_pair_ms.begin(), f.per_pair_ms.end());
     std::printf("| %s | %.4f | %.4f | %.4f |\n", f.name.c_str(),
                 median(f.per_pair_ms), *lo, *hi);
   }
+  if (only_core) return;
   const double c = median(figures[0].per_pair_ms);
   const double n = median(figures[1].per_pair_ms);
   const double m = median(figures[2].per_pair_ms);
-  std::printf("naive / reldisp = %.2fx (target >= 10x); reldisp / memcpy = "
-              "%.2fx (target <= 8x)\n",
-              n / c, c / m);
+  const double still_ms = median(figures[3].per_pair_ms);
+  std::printf(
+      "naive / reldisp = %.2fx (target >= 10x); reldisp / memcpy = "
+      "%.2fx (target <= 8x); nothing moving / memcpy = %.2fx\n",
+      n / c, c / m, still_ms / m);
   (void)naive.checksum;
 }
 
@@ -158,13 +180,19 @@ void run_size(int width, int height, int reps, int pairs) {
 
 int main(int argc, char **argv) {
   int reps = 9, pairs = 100;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--reps")) reps = std::max(1, std::atoi(argv[i + 1]));
-    if (!std::strcmp(argv[i], "--pairs")) pairs = std::max(1, std::atoi(argv[i + 1]));
+  bool only_core = false;
+  for (int i = 1; i < argc; i++) {
+    if (!std::strcmp(argv[i], "--only-core")) {
+      only_core = true;
+    } else if (i + 1 < argc && !std::strcmp(argv[i], "--reps")) {
+      reps = std::max(1, std::atoi(argv[++i]));
+    } else if (i + 1 < argc && !std::strcmp(argv[i], "--pairs")) {
+      pairs = std::max(1, std::atoi(argv[++i]));
+    }
   }
   cv::setNumThreads(1);
   std::printf("bench-core: one thread; OpenCV %s\n", CV_VERSION);
-  run_size(640, 480, reps, pairs);
-  run_size(1920, 1080, reps, std::max(1, pairs / 4));
+  run_size(640, 480, reps, pairs, only_core);
+  run_size(1920, 1080, reps, std::max(1, pairs / 4), only_core);
   return 0;
 }
