@@ -186,16 +186,7 @@ void fill_object(const ReldispParams &p, int width,
 ReldispCameraMotion region_motion(const ReldispCameraMotion &camera,
                                   const ReldispRegion &region) {
   ReldispCameraMotion m = camera;
-  m.motion = 1;
-  m.x0 = region.x0;
-  m.y0 = region.y0;
-  m.x1 = region.x1;
-  m.y1 = region.y1;
-  m.moving_pixels = region.moving_pixels;
-  m.left_at_border = region.left_at_border;
-  m.right_at_border = region.right_at_border;
-  m.top_at_border = region.top_at_border;
-  m.bottom_at_border = region.bottom_at_border;
+  reldisp::set_motion_box(m, region);
   return m;
 }
 

@@ -849,17 +849,20 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   if (regions.empty()) return;
 
   // The camera's motion is the union of its regions.
-  const ReldispRegion all = region_union(regions.data(), regions.size());
-  out.motion = 1;
-  out.x0 = all.x0;
-  out.y0 = all.y0;
-  out.x1 = all.x1;
-  out.y1 = all.y1;
-  out.moving_pixels = all.moving_pixels;
-  out.left_at_border = all.left_at_border;
-  out.right_at_border = all.right_at_border;
-  out.top_at_border = all.top_at_border;
-  out.bottom_at_border = all.bottom_at_border;
+  set_motion_box(out, region_union(regions.data(), regions.size()));
+}
+
+void set_motion_box(ReldispCameraMotion &m, const ReldispRegion &region) {
+  m.motion = 1;
+  m.x0 = region.x0;
+  m.y0 = region.y0;
+  m.x1 = region.x1;
+  m.y1 = region.y1;
+  m.moving_pixels = region.moving_pixels;
+  m.left_at_border = region.left_at_border;
+  m.right_at_border = region.right_at_border;
+  m.top_at_border = region.top_at_border;
+  m.bottom_at_border = region.bottom_at_border;
 }
 
 ReldispRegion region_union(const ReldispRegion *regions, size_t n) {

@@ -161,6 +161,10 @@ class CameraMotion {
   std::vector<float> row_mass_;
 };
 
+// Gives m a region's box, borders and moving pixels (motion = 1); the
+// camera-wide fields are left as they are.
+void set_motion_box(ReldispCameraMotion &m, const ReldispRegion &region);
+
 // The box around regions[0, n) (n >= 1), with the border flags of the
 // regions that bound it and their moving pixels summed.
 ReldispRegion region_union(const ReldispRegion *regions, size_t n);

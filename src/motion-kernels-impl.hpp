@@ -4,6 +4,8 @@
 // (motion-kernels-baseline.cpp, motion-kernels-avx2.cpp) with
 // RELDISP_KERNELS_VARIANT naming the namespace; written for the vectoriser.
 
+#include <type_traits>
+
 #include "motion-kernels.hpp"
 
 #if defined(__AVX2__)
@@ -95,8 +97,29 @@ void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,
 
 namespace {
 
-// Fixed radius: the taps unroll and stay in registers, and the kernel's
-// symmetry halves the multiplies.
+// Calls f with std::integral_constant<int, R> for the radii that have a
+// fixed-size version (the taps unroll and stay in registers, and the
+// kernel's symmetry halves the multiplies); false for the others.
+template <typename F>
+bool with_fixed_radius(int taps, F &&f) {
+  switch (taps) {
+    case 3:
+      f(std::integral_constant<int, 1>());
+      return true;
+    case 5:
+      f(std::integral_constant<int, 2>());
+      return true;
+    case 7:
+      f(std::integral_constant<int, 3>());
+      return true;
+    case 9:
+      f(std::integral_constant<int, 4>());
+      return true;
+    default:
+      return false;
+  }
+}
+
 template <int R>
 void filter_row_fixed(const uint8_t *__restrict padded,
                       const uint16_t *__restrict weights, int width,
@@ -112,23 +135,65 @@ void filter_row_fixed(const uint8_t *__restrict padded,
   }
 }
 
+// The vertical taps of one output row, symmetric around the centre row.
+template <int R>
+struct ColumnTaps {
+  uint16_t w[R + 1];
+  const uint16_t *above[R + 1];
+  const uint16_t *below[R + 1];
+
+  ColumnTaps(const uint16_t *const *rows, const uint16_t *weights) {
+    for (int k = 0; k <= R; k++) {
+      w[k] = weights[R + k];
+      above[k] = rows[R - k];
+      below[k] = rows[R + k];
+    }
+  }
+  uint16_t at(int x) const {
+    uint16_t acc = static_cast<uint16_t>(w[0] * below[0][x]);
+    for (int k = 1; k <= R; k++)
+      acc = static_cast<uint16_t>(acc + w[k] * (above[k][x] + below[k][x]));
+    return acc;
+  }
+};
+
+// One filtered pixel into the projections: moving when above the threshold
+// with its own difference too; its value counts in the mass when above.
+inline void project(uint16_t v, uint8_t raw, uint16_t threshold,
+                    uint8_t raw_minimum, uint16_t &column_count,
+                    uint32_t &column_mass, uint32_t &count, uint32_t &mass) {
+  const uint16_t above = v > threshold;
+  const uint16_t moving = above & (raw >= raw_minimum);
+  const uint32_t kept = above ? v : 0;
+  column_count = static_cast<uint16_t>(column_count + moving);
+  column_mass += kept;
+  count += moving;
+  mass += kept;
+}
+
 template <int R>
 void filter_column_fixed(const uint16_t *const *rows,
                          const uint16_t *__restrict weights, int width,
                          uint16_t *__restrict out) {
-  uint16_t w[R + 1];
-  const uint16_t *above[R + 1], *below[R + 1];
-  for (int k = 0; k <= R; k++) {
-    w[k] = weights[R + k];
-    above[k] = rows[R - k];
-    below[k] = rows[R + k];
-  }
-  for (int x = 0; x < width; x++) {
-    uint16_t acc = static_cast<uint16_t>(w[0] * below[0][x]);
-    for (int k = 1; k <= R; k++)
-      acc = static_cast<uint16_t>(acc + w[k] * (above[k][x] + below[k][x]));
-    out[x] = acc;
-  }
+  const ColumnTaps<R> taps(rows, weights);
+  for (int x = 0; x < width; x++) out[x] = taps.at(x);
+}
+
+template <int R>
+int filter_column_and_project_fixed(const uint16_t *const *rows,
+                                    const uint16_t *__restrict weights,
+                                    const uint8_t *__restrict raw, int width,
+                                    uint16_t threshold, uint8_t raw_minimum,
+                                    uint16_t *__restrict column_count,
+                                    uint32_t *__restrict column_mass,
+                                    uint32_t *row_mass) {
+  const ColumnTaps<R> taps(rows, weights);
+  uint32_t count = 0, mass = 0;
+  for (int x = 0; x < width; x++)
+    project(taps.at(x), raw[x], threshold, raw_minimum, column_count[x],
+            column_mass[x], count, mass);
+  *row_mass = mass;
+  return static_cast<int>(count);
 }
 
 }  // namespace
@@ -136,18 +201,10 @@ void filter_column_fixed(const uint16_t *const *rows,
 void filter_row(const uint8_t *__restrict padded,
                 const uint16_t *__restrict weights, int taps, int width,
                 uint16_t *__restrict out) {
-  switch (taps) {
-    case 3:
-      return filter_row_fixed<1>(padded, weights, width, out);
-    case 5:
-      return filter_row_fixed<2>(padded, weights, width, out);
-    case 7:
-      return filter_row_fixed<3>(padded, weights, width, out);
-    case 9:
-      return filter_row_fixed<4>(padded, weights, width, out);
-    default:
-      break;
-  }
+  if (with_fixed_radius(taps, [&](auto r) {
+        filter_row_fixed<decltype(r)::value>(padded, weights, width, out);
+      }))
+    return;
   for (int x = 0; x < width; x++) out[x] = 0;
   for (int k = 0; k < taps; k++) {
     const uint16_t w = weights[k];
@@ -163,18 +220,10 @@ void filter_row(const uint8_t *__restrict padded,
 void filter_column(const uint16_t *const *rows,
                    const uint16_t *__restrict weights, int taps, int width,
                    uint16_t *__restrict out) {
-  switch (taps) {
-    case 3:
-      return filter_column_fixed<1>(rows, weights, width, out);
-    case 5:
-      return filter_column_fixed<2>(rows, weights, width, out);
-    case 7:
-      return filter_column_fixed<3>(rows, weights, width, out);
-    case 9:
-      return filter_column_fixed<4>(rows, weights, width, out);
-    default:
-      break;
-  }
+  if (with_fixed_radius(taps, [&](auto r) {
+        filter_column_fixed<decltype(r)::value>(rows, weights, width, out);
+      }))
+    return;
   const uint16_t *first = rows[0];
   const uint16_t w0 = weights[0];
   for (int x = 0; x < width; x++) out[x] = static_cast<uint16_t>(w0 * first[x]);
@@ -194,16 +243,9 @@ int threshold_and_project(const uint16_t *__restrict filtered,
                           uint32_t *__restrict column_mass, uint32_t *row_mass,
                           uint8_t *__restrict mask) {
   uint32_t count = 0, mass = 0;
-  for (int x = 0; x < width; x++) {
-    const uint16_t v = filtered[x];
-    const uint16_t above = v > threshold;
-    const uint16_t moving = above & (raw[x] >= raw_minimum);
-    const uint32_t kept = above ? v : 0;
-    column_count[x] = static_cast<uint16_t>(column_count[x] + moving);
-    column_mass[x] += kept;
-    count += moving;
-    mass += kept;
-  }
+  for (int x = 0; x < width; x++)
+    project(filtered[x], raw[x], threshold, raw_minimum, column_count[x],
+            column_mass[x], count, mass);
   if (mask) {
     for (int x = 0; x < width; x++)
       mask[x] = (filtered[x] > threshold && raw[x] >= raw_minimum) ? 255 : 0;
@@ -212,42 +254,6 @@ int threshold_and_project(const uint16_t *__restrict filtered,
   return static_cast<int>(count);
 }
 
-namespace {
-
-template <int R>
-int filter_column_and_project_fixed(const uint16_t *const *rows,
-                                    const uint16_t *__restrict weights,
-                                    const uint8_t *__restrict raw, int width,
-                                    uint16_t threshold, uint8_t raw_minimum,
-                                    uint16_t *__restrict column_count,
-                                    uint32_t *__restrict column_mass,
-                                    uint32_t *row_mass) {
-  uint16_t w[R + 1];
-  const uint16_t *above[R + 1], *below[R + 1];
-  for (int k = 0; k <= R; k++) {
-    w[k] = weights[R + k];
-    above[k] = rows[R - k];
-    below[k] = rows[R + k];
-  }
-  uint32_t count = 0, mass = 0;
-  for (int x = 0; x < width; x++) {
-    uint16_t v = static_cast<uint16_t>(w[0] * below[0][x]);
-    for (int k = 1; k <= R; k++)
-      v = static_cast<uint16_t>(v + w[k] * (above[k][x] + below[k][x]));
-    const uint16_t is_above = v > threshold;
-    const uint16_t moving = is_above & (raw[x] >= raw_minimum);
-    const uint32_t kept = is_above ? v : 0;
-    column_count[x] = static_cast<uint16_t>(column_count[x] + moving);
-    column_mass[x] += kept;
-    count += moving;
-    mass += kept;
-  }
-  *row_mass = mass;
-  return static_cast<int>(count);
-}
-
-}  // namespace
-
 int filter_column_and_project(const uint16_t *const *rows,
                               const uint16_t *__restrict weights, int taps,
                               const uint8_t *__restrict raw, int width,
@@ -255,26 +261,13 @@ int filter_column_and_project(const uint16_t *const *rows,
                               uint16_t *__restrict column_count,
                               uint32_t *__restrict column_mass,
                               uint32_t *row_mass, uint16_t *scratch) {
-  switch (taps) {
-    case 3:
-      return filter_column_and_project_fixed<1>(
-          rows, weights, raw, width, threshold, raw_minimum, column_count,
-          column_mass, row_mass);
-    case 5:
-      return filter_column_and_project_fixed<2>(
-          rows, weights, raw, width, threshold, raw_minimum, column_count,
-          column_mass, row_mass);
-    case 7:
-      return filter_column_and_project_fixed<3>(
-          rows, weights, raw, width, threshold, raw_minimum, column_count,
-          column_mass, row_mass);
-    case 9:
-      return filter_column_and_project_fixed<4>(
-          rows, weights, raw, width, threshold, raw_minimum, column_count,
-          column_mass, row_mass);
-    default:
-      break;
-  }
+  int count = 0;
+  if (with_fixed_radius(taps, [&](auto r) {
+        count = filter_column_and_project_fixed<decltype(r)::value>(
+            rows, weights, raw, width, threshold, raw_minimum, column_count,
+            column_mass, row_mass);
+      }))
+    return count;
   filter_column(rows, weights, taps, width, scratch);
   return threshold_and_project(scratch, raw, width, threshold, raw_minimum,
                                column_count, column_mass, row_mass, nullptr);

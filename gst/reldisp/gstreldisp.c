@@ -1919,8 +1919,8 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
   settings = self->settings;
   GST_OBJECT_UNLOCK (self);
   params_of_settings (&settings, &params);
-  has_distance = params.distance_scale > 0.0 ||
-      (params.baseline > 0.0 && params.hfov > 0.0);
+  /* The core's rule for when a metric distance is known. */
+  has_distance = reldisp_distance_from_disparity (&params, 1, 1.0, NULL, NULL);
 
   g_mutex_lock (&self->analyzer_lock);
   if (!state->analyzer) {
