@@ -290,21 +290,20 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   const int w = width_, h = height_;
   blocks_x_ = (w + kBlockSize - 1) / kBlockSize;
   blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
-  block_sums_.assign(blocks_x_, 0);
+  block_sums_.resize(blocks_x_);
   active_.resize(static_cast<size_t>(blocks_x_) * blocks_y_);
   row_active_.resize(blocks_y_);
   const int full_blocks = w / kBlockSize;
   const int last_columns = w - full_blocks * kBlockSize;
-  for (int y = 0; y < h; y++) {
-    const uint8_t *cur = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
+  for (int by = 0; by < blocks_y_; by++) {
+    const int y = by * kBlockSize;
+    const int rows = std::min(kBlockSize, h - y);
     const size_t row = static_cast<size_t>(y) * w;
-    kernels::difference_copy_and_sum(cur, reference_.data() + row, gain_q8,
-                                     next_reference_.data() + row,
-                                     block_sums_.data(), w);
-    if ((y + 1) % kBlockSize != 0 && y != h - 1) continue;
-    const int rows = y % kBlockSize + 1;
-    uint8_t *active =
-        active_.data() + static_cast<size_t>(y / kBlockSize) * blocks_x_;
+    kernels::difference_copy_and_block_sums(
+        frame.data + static_cast<ptrdiff_t>(y) * frame.stride, frame.stride,
+        reference_.data() + row, next_reference_.data() + row, w, rows,
+        gain_q8, block_sums_.data(), w);
+    uint8_t *active = active_.data() + static_cast<size_t>(by) * blocks_x_;
     const uint32_t *sums = block_sums_.data();
     const auto limit =
         static_cast<uint32_t>(block_threshold * rows * kBlockSize);
@@ -319,9 +318,19 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
           static_cast<uint32_t>(block_threshold * rows * last_columns);
       any |= active[full_blocks];
     }
-    row_active_[y / kBlockSize] = any;
-    std::fill(block_sums_.begin(), block_sums_.end(), 0u);
+    row_active_[by] = any;
   }
+}
+
+void CameraMotion::Component::take_in(const Component &o) {
+  x0 = std::min(x0, o.x0);
+  y0 = std::min(y0, o.y0);
+  x1 = std::max(x1, o.x1);
+  y1 = std::max(y1, o.y1);
+  active_x0 = std::min(active_x0, o.active_x0);
+  active_y0 = std::min(active_y0, o.active_y0);
+  active_x1 = std::max(active_x1, o.active_x1);
+  active_y1 = std::max(active_y1, o.active_y1);
 }
 
 void CameraMotion::find_components(int merge_blocks, bool single_region) {
@@ -411,26 +420,28 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   for (size_t i = 0; i < runs_.size(); i++) {
     const int r = root(static_cast<int>(i));
     const Run &run = runs_[i];
+    // The run's moving blocks; a run grown from the rows around it has none.
+    const uint8_t *a = active_.data() + static_cast<size_t>(run.y) * bx;
+    int first = run.x0, last = run.x1 - 1;
+    while (first <= last && !a[first]) first++;
+    while (last >= first && !a[last]) last--;
+    const Component piece =
+        first <= last
+            ? Component{run.x0, run.y, run.x1, run.y + 1,
+                        first, run.y, last + 1, run.y + 1}
+            : Component{run.x0, run.y, run.x1, run.y + 1, bx, by, 0, 0};
     int &c = component_of[r];
     if (c < 0) {
       c = static_cast<int>(components_.size());
-      components_.push_back({run.x0, run.y, run.x1, run.y + 1});
+      components_.push_back(piece);
     } else {
-      Component &k = components_[c];
-      k.x0 = std::min(k.x0, run.x0);
-      k.x1 = std::max(k.x1, run.x1);
-      k.y1 = run.y + 1;
+      components_[c].take_in(piece);
     }
     runs_[i].parent = r;  // flattened: a run's root names its component
   }
   if (single_region && components_.size() > 1) {
     Component all = components_[0];
-    for (const Component &c : components_) {
-      all.x0 = std::min(all.x0, c.x0);
-      all.x1 = std::max(all.x1, c.x1);
-      all.y0 = std::min(all.y0, c.y0);
-      all.y1 = std::max(all.y1, c.y1);
-    }
+    for (const Component &c : components_) all.take_in(c);
     components_.assign(1, all);
     run_component_.assign(runs_.size(), 0);
     return;
@@ -452,10 +463,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
         Component &a = components_[i];
         const Component &b = components_[j];
         if (b.x1 <= a.x0 || b.x0 >= a.x1) continue;
-        a.x0 = std::min(a.x0, b.x0);
-        a.x1 = std::max(a.x1, b.x1);
-        a.y0 = std::min(a.y0, b.y0);
-        a.y1 = std::max(a.y1, b.y1);
+        a.take_in(b);
         merged_into[j] = static_cast<int>(i);
         changed = true;
       }
@@ -608,24 +616,54 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   const int room = radius_ + 3;
   uint16_t *counts = column_count16_.data();
   uint32_t *masses = column_mass32_.data();
+  // Strips of columns in one call each, where no pixel is another
+  // region's; row sums are added, so they start from zero.
+  const kernels::StripInput strip{frame.data,
+                                  frame.stride,
+                                  reference_.data(),
+                                  width_,
+                                  width_,
+                                  height_,
+                                  gain_q8,
+                                  kernel_h_.data(),
+                                  kernel_v_.data(),
+                                  radius_,
+                                  thresholds.filtered_q8,
+                                  thresholds.raw_minimum};
+  auto project = [&](int x0, int x1, int y0, int y1, uint16_t *column_count,
+                     uint32_t *column_mass, int32_t *row_count,
+                     float *row_mass) {
+    if (box.shared) {
+      project_box(frame, box, label, box.x0 + x0, box.x0 + x1, box.y0 + y0,
+                  box.y0 + y1, gain_q8, thresholds, nullptr, 0, column_count,
+                  column_mass, row_count, row_mass);
+      return;
+    }
+    if (row_count) {
+      std::fill(row_count, row_count + (y1 - y0), 0);
+      std::fill(row_mass, row_mass + (y1 - y0), 0.0f);
+    }
+    for (int x = x0; x < x1; x += kernels::kStripWidth)
+      kernels::project_strip(strip, box.x0 + x,
+                             std::min(kernels::kStripWidth, x1 - x),
+                             box.y0 + y0, box.y0 + y1, column_count + (x - x0),
+                             column_mass + (x - x0), row_count, row_mass);
+  };
 
   // Strips of columns from the left until the left-most moving column is
   // found with room behind it; the same from the right.
   int left = 0, right = bw;
   while (left < right) {
     const int end = std::min(right, left + kBandWidth);
-    project_box(frame, box, label, box.x0 + left, box.x0 + end, box.y0, box.y1,
-                gain_q8, thresholds, nullptr, 0, counts + left, masses + left,
-                nullptr, nullptr);
+    project(left, end, 0, bh, counts + left, masses + left, nullptr, nullptr);
     left = end;
     const int f = first_reaching(counts, 0, left, settings.min_pixels);
     if (f >= 0 && left >= f + room) break;
   }
   while (right > left) {
     const int start = std::max(left, right - kBandWidth);
-    project_box(frame, box, label, box.x0 + start, box.x0 + right, box.y0,
-                box.y1, gain_q8, thresholds, nullptr, 0, counts + start,
-                masses + start, nullptr, nullptr);
+    project(start, right, 0, bh, counts + start, masses + start, nullptr,
+            nullptr);
     right = start;
     const int l = last_reaching(counts, right, bw, settings.min_pixels);
     if (l >= 0 && right <= l - room) break;
@@ -644,35 +682,56 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   int top = 0, bottom = bh;
   while (top < bottom) {
     const int end = std::min(bottom, top + kBandWidth);
-    project_box(frame, box, label, box.x0, box.x1, box.y0 + top, box.y0 + end,
-                gain_q8, thresholds, nullptr, 0, band_count16_.data(),
-                band_mass32_.data(), row_count_.data() + top,
-                row_mass_.data() + top);
+    project(0, bw, top, end, band_count16_.data(), band_mass32_.data(),
+            row_count_.data() + top, row_mass_.data() + top);
     top = end;
     const int f = first_reaching(row_count_.data(), 0, top, row_minimum);
     if (f >= 0 && top >= f + room) break;
   }
   while (bottom > top) {
     const int start = std::max(top, bottom - kBandWidth);
-    project_box(frame, box, label, box.x0, box.x1, box.y0 + start,
-                box.y0 + bottom, gain_q8, thresholds, nullptr, 0,
-                band_count16_.data(), band_mass32_.data(),
-                row_count_.data() + start, row_mass_.data() + start);
+    project(0, bw, start, bottom, band_count16_.data(), band_mass32_.data(),
+            row_count_.data() + start, row_mass_.data() + start);
     bottom = start;
     const int l = last_reaching(row_count_.data(), bottom, bh, row_minimum);
     if (l >= 0 && bottom <= l - room) break;
   }
 
+  // The bands' moving pixels are counted: the column bands' in their
+  // columns, the row bands' in the columns between.
+  uint32_t moving = 0;
+  for (int x = 0; x < bw; x++)
+    moving += x < left || x >= right ? counts[x] : band_count16_[x];
+  if (left >= right || top >= bottom) return moving;
   // The interior was not filtered: its moving pixels are estimated from the
-  // coarse pass, a block's worth per moving block of the region.
-  uint32_t blocks = 0;
+  // coarse pass, as the region's moving-block area inside it times the
+  // share of that area that moves in the bands.
+  const int ix0 = box.x0 + left, ix1 = box.x0 + right;
+  const int iy0 = box.y0 + top, iy1 = box.y0 + bottom;
+  uint64_t inside = 0, in_box = 0;
+  auto overlap = [](int a0, int a1, int b0, int b1) {
+    return std::max(0, std::min(a1, b1) - std::max(a0, b0));
+  };
   for (size_t i = 0; i < runs_.size(); i++) {
     if (run_component_[i] != label) continue;
+    const int by0 = runs_[i].y * kBlockSize, by1 = by0 + kBlockSize;
+    const int rows_inside = overlap(by0, by1, iy0, iy1);
+    const int rows_in_box = overlap(by0, by1, box.y0, box.y1);
     const uint8_t *a =
         active_.data() + static_cast<size_t>(runs_[i].y) * blocks_x_;
-    for (int x = runs_[i].x0; x < runs_[i].x1; x++) blocks += a[x];
+    for (int x = runs_[i].x0; x < runs_[i].x1; x++) {
+      if (!a[x]) continue;
+      const int bx0 = x * kBlockSize, bx1 = bx0 + kBlockSize;
+      inside += static_cast<uint64_t>(overlap(bx0, bx1, ix0, ix1)) * rows_inside;
+      in_box +=
+          static_cast<uint64_t>(overlap(bx0, bx1, box.x0, box.x1)) * rows_in_box;
+    }
   }
-  return blocks * kBlockSize * kBlockSize;
+  const uint64_t in_bands = in_box - inside;
+  const double share =
+      in_bands > 0 ? std::min(1.0, static_cast<double>(moving) / in_bands)
+                   : 1.0;
+  return moving + static_cast<uint32_t>(std::lround(share * inside));
 }
 
 bool CameraMotion::measure_component(const ReldispPlane &frame,
@@ -780,11 +839,18 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   const int pad = r + 2;
   boxes_.clear();
   for (const Component &c : components_) {
+    // The grown blocks join the pieces of a mover; what moves is measured
+    // around its moving blocks, one block beyond them for motion too faint
+    // to make its own block move.
+    const int bx0 = std::max(c.x0, c.active_x0 - 1);
+    const int by0 = std::max(c.y0, c.active_y0 - 1);
+    const int bx1 = std::min(c.x1, c.active_x1 + 1);
+    const int by1 = std::min(c.y1, c.active_y1 + 1);
     PixelBox b;
-    b.x0 = std::max(0, c.x0 * kBlockSize - pad);
-    b.y0 = std::max(0, c.y0 * kBlockSize - pad);
-    b.x1 = std::min(w, c.x1 * kBlockSize + pad);
-    b.y1 = std::min(h, c.y1 * kBlockSize + pad);
+    b.x0 = std::max(0, bx0 * kBlockSize - pad);
+    b.y0 = std::max(0, by0 * kBlockSize - pad);
+    b.x1 = std::min(w, bx1 * kBlockSize + pad);
+    b.y1 = std::min(h, by1 * kBlockSize + pad);
     b.shared = false;
     boxes_.push_back(b);
   }

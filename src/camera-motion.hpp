@@ -32,8 +32,8 @@ constexpr int kBlockSize = 4;
 // Regions at least this wide and tall are filtered at full resolution only
 // in bands of kBandWidth along their edges (deeper when the extremity lies
 // further in).
-constexpr int kBandedMinimum = 256;
-constexpr int kBandWidth = 32;
+constexpr int kBandedMinimum = 96;
+constexpr int kBandWidth = 16;
 
 // More regions than this in one camera are noise or texture, not objects:
 // the largest are kept.
@@ -64,9 +64,12 @@ class CameraMotion {
     double sigma;      // of the compensated difference, grey levels
     double shift;      // its median signed value, grey levels
   };
-  // A connected set of moving blocks: its box in blocks, [x0, x1) x [y0, y1).
+  // A connected set of grown moving blocks: its box in blocks, [x0, x1) x
+  // [y0, y1), and the box of the moving blocks themselves inside it.
   struct Component {
     int x0, y0, x1, y1;
+    int active_x0, active_y0, active_x1, active_y1;
+    void take_in(const Component &o);
   };
   // A component's box in pixels; shared when another component's box
   // overlaps it, so that pixels must be told apart by their block's label.

@@ -4,6 +4,8 @@
 // (motion-kernels-baseline.cpp, motion-kernels-avx2.cpp) with
 // RELDISP_KERNELS_VARIANT naming the namespace; written for the vectoriser.
 
+#include <algorithm>
+#include <cstddef>
 #include <type_traits>
 
 #include "motion-kernels.hpp"
@@ -30,55 +32,65 @@ inline uint8_t compensated_difference(uint8_t a, uint8_t reference,
 
 }  // namespace
 
-void difference_copy_and_sum(const uint8_t *__restrict cur,
-                             const uint8_t *__restrict ref, uint16_t gain_q8,
-                             uint8_t *__restrict copy,
-                             uint32_t *__restrict sums, int width) {
+void difference_copy_and_block_sums(const uint8_t *__restrict cur,
+                                    ptrdiff_t cur_stride,
+                                    const uint8_t *__restrict ref,
+                                    uint8_t *__restrict copy,
+                                    ptrdiff_t stride, int rows,
+                                    uint16_t gain_q8, uint32_t *__restrict sums,
+                                    int width) {
   int x = 0;
 #if defined(__AVX2__)
   if (gain_q8 == 256) {
-    // Byte pairs, then quads, summed in place: lane i of the result holds
-    // bytes 4i .. 4i + 3, so no shuffle is needed.
+    // Per row, byte pairs summed into 16 bits (a block of four rows stays
+    // below 4 * 2 * 255); then pairs of pairs into 32 bits: lane i holds
+    // block i, so no shuffle is needed, and the sums are written once.
     const __m256i ones8 = _mm256_set1_epi8(1);
     const __m256i ones16 = _mm256_set1_epi16(1);
     for (; x + 32 <= width; x += 32) {
-      const __m256i a =
-          _mm256_loadu_si256(reinterpret_cast<const __m256i *>(cur + x));
-      const __m256i b =
-          _mm256_loadu_si256(reinterpret_cast<const __m256i *>(ref + x));
-      _mm256_storeu_si256(reinterpret_cast<__m256i *>(copy + x), a);
-      const __m256i d =
-          _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
-      const __m256i quads =
-          _mm256_madd_epi16(_mm256_maddubs_epi16(d, ones8), ones16);
-      __m256i *s = reinterpret_cast<__m256i *>(sums + x / 4);
-      _mm256_storeu_si256(s, _mm256_add_epi32(_mm256_loadu_si256(s), quads));
+      __m256i pairs = _mm256_setzero_si256();
+      for (int k = 0; k < rows; k++) {
+        // Four rows at a time are four streams each way, more than the
+        // hardware prefetcher follows: the next row of blocks is asked for.
+        _mm_prefetch(reinterpret_cast<const char *>(cur + (k + rows) *
+                                                              cur_stride +
+                                                    x),
+                     _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char *>(ref + (k + rows) * stride +
+                                                    x),
+                     _MM_HINT_T0);
+        const __m256i a = _mm256_loadu_si256(
+            reinterpret_cast<const __m256i *>(cur + k * cur_stride + x));
+        const __m256i b = _mm256_loadu_si256(
+            reinterpret_cast<const __m256i *>(ref + k * stride + x));
+        _mm256_storeu_si256(reinterpret_cast<__m256i *>(copy + k * stride + x),
+                            a);
+        const __m256i d =
+            _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
+        pairs = _mm256_add_epi16(pairs, _mm256_maddubs_epi16(d, ones8));
+      }
+      _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + x / 4),
+                          _mm256_madd_epi16(pairs, ones16));
     }
   }
 #endif
-  if (gain_q8 == 256) {
-    for (; x + 4 <= width; x += 4) {
-      uint32_t s = 0;
-      for (int k = 0; k < 4; k++) {
-        const uint8_t a = cur[x + k], b = ref[x + k];
-        s += a > b ? a - b : b - a;
-        copy[x + k] = a;
+  for (int b = x / 4; b < (width + 3) / 4; b++) sums[b] = 0;
+  for (int k = 0; k < rows; k++) {
+    const uint8_t *c = cur + k * cur_stride;
+    const uint8_t *r = ref + k * stride;
+    uint8_t *o = copy + k * stride;
+    if (gain_q8 == 256) {
+      for (int i = x; i < width; i++) {
+        const uint8_t a = c[i], b = r[i];
+        sums[i / 4] += a > b ? a - b : b - a;
+        o[i] = a;
       }
-      sums[x / 4] += s;
-    }
-  } else {
-    for (; x + 4 <= width; x += 4) {
-      uint32_t s = 0;
-      for (int k = 0; k < 4; k++) {
-        s += compensated_difference(cur[x + k], ref[x + k], gain_q8);
-        copy[x + k] = cur[x + k];
+    } else {
+      for (int i = x; i < width; i++) {
+        sums[i / 4] += compensated_difference(c[i], r[i], gain_q8);
+        o[i] = c[i];
       }
-      sums[x / 4] += s;
     }
-  }
-  for (; x < width; x++) {
-    sums[x / 4] += compensated_difference(cur[x], ref[x], gain_q8);
-    copy[x] = cur[x];
   }
 }
 
@@ -271,6 +283,211 @@ int filter_column_and_project(const uint16_t *const *rows,
   filter_column(rows, weights, taps, width, scratch);
   return threshold_and_project(scratch, raw, width, threshold, raw_minimum,
                                column_count, column_mass, row_mass, nullptr);
+}
+
+namespace {
+
+// Row y (clamped to the frame) of the difference, columns first ..
+// first + count - 1 with the frame's edge columns repeated.
+void strip_difference_row(const StripInput &in, int first, int count, int y,
+                          uint8_t *out) {
+  const int row = std::clamp(y, 0, in.height - 1);
+  const uint8_t *c = in.cur + static_cast<ptrdiff_t>(row) * in.cur_stride;
+  const uint8_t *r = in.ref + static_cast<ptrdiff_t>(row) * in.ref_stride;
+  for (int i = 0; i < count; i++) {
+    const int x = std::clamp(first + i, 0, in.width - 1);
+    out[i] = compensated_difference(c[x], r[x], in.gain_q8);
+  }
+}
+
+// Any radius, one instruction set: a ring of difference and filtered rows.
+uint32_t project_strip_rows(const StripInput &in, int x0, int n, int y0,
+                            int y1, uint16_t *__restrict column_count,
+                            uint32_t *__restrict column_mass,
+                            int32_t *row_count, float *row_mass) {
+  const int r = in.radius, taps = 2 * r + 1;
+  uint8_t raw[kMaxTaps][kStripWidth + kMaxTaps];
+  uint16_t filtered[kMaxTaps][kStripWidth];
+  auto slot = [&](int y) { return (y - (y0 - r)) % taps; };
+  auto fetch = [&](int y) {
+    uint8_t *d = raw[slot(y)];
+    strip_difference_row(in, x0 - r, n + 2 * r, y, d);
+    uint16_t *f = filtered[slot(y)];
+    for (int i = 0; i < n; i++) {
+      uint16_t acc = 0;
+      for (int k = 0; k < taps; k++)
+        acc = static_cast<uint16_t>(acc + in.weights_h[k] * d[i + k]);
+      f[i] = static_cast<uint16_t>((acc + 32) >> 6);
+    }
+  };
+  for (int y = y0 - r; y < y0 + r; y++) fetch(y);
+  uint32_t moving = 0;
+  for (int y = y0; y < y1; y++) {
+    fetch(y + r);
+    const uint8_t *centre = raw[slot(y)] + r;
+    uint32_t count = 0, mass = 0;
+    for (int i = 0; i < n; i++) {
+      uint16_t v = 0;
+      for (int k = 0; k < taps; k++)
+        v = static_cast<uint16_t>(v + in.weights_v[k] *
+                                          filtered[slot(y - r + k)][i]);
+      project(v, centre[i], in.threshold, in.raw_minimum, column_count[i],
+              column_mass[i], count, mass);
+    }
+    if (row_count) {
+      row_count[y - y0] += static_cast<int32_t>(count);
+      row_mass[y - y0] += static_cast<float>(mass);
+    }
+    moving += count;
+  }
+  return moving;
+}
+
+#if defined(__AVX2__)
+
+// Lanes K .. K + 15 of the 16-bit row whose lanes 0-15 are lo and 8-23 mid.
+template <int K>
+inline __m256i window(__m256i lo, __m256i mid) {
+  if constexpr (K == 0)
+    return lo;
+  else
+    return _mm256_alignr_epi8(mid, lo, 2 * K);
+}
+
+template <int R, int K = 1>
+inline __m256i horizontal_taps(const __m256i *w, __m256i lo, __m256i mid,
+                               __m256i acc) {
+  if constexpr (K > R) {
+    return acc;
+  } else {
+    acc = _mm256_add_epi16(
+        acc, _mm256_mullo_epi16(w[K], _mm256_add_epi16(window<R - K>(lo, mid),
+                                                       window<R + K>(lo, mid))));
+    return horizontal_taps<R, K + 1>(w, lo, mid, acc);
+  }
+}
+
+// The whole strip in registers: 16 columns per row, the 2R + 1 filtered
+// rows and their differences kept as a sliding window.
+template <int R>
+uint32_t project_strip_fixed(const StripInput &in, int x0, int n, int y0,
+                             int y1, uint16_t *__restrict column_count,
+                             uint32_t *__restrict column_mass,
+                             int32_t *row_count, float *row_mass) {
+  constexpr int kTaps = 2 * R + 1;
+  static_assert(kStripWidth + 2 * R <= 32, "one 32-byte load per row");
+  __m256i wh[R + 1], wv[R + 1];
+  for (int k = 0; k <= R; k++) {
+    wh[k] = _mm256_set1_epi16(static_cast<short>(in.weights_h[R + k]));
+    wv[k] = _mm256_set1_epi16(static_cast<short>(in.weights_v[R + k]));
+  }
+  const bool direct =
+      in.gain_q8 == 256 && x0 - R >= 0 && x0 - R + 32 <= in.width;
+  auto fetch = [&](int y, __m256i &filtered, __m256i &raw) {
+    __m256i d;
+    if (direct) {
+      const ptrdiff_t row = std::clamp(y, 0, in.height - 1);
+      const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i *>(
+          in.cur + row * in.cur_stride + x0 - R));
+      const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i *>(
+          in.ref + row * in.ref_stride + x0 - R));
+      d = _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
+    } else {
+      alignas(32) uint8_t buffer[32] = {};
+      strip_difference_row(in, x0 - R, n + 2 * R, y, buffer);
+      d = _mm256_load_si256(reinterpret_cast<const __m256i *>(buffer));
+    }
+    const __m256i lo = _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d));
+    const __m256i hi = _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1));
+    const __m256i mid = _mm256_permute2x128_si256(lo, hi, 0x21);
+    raw = window<R>(lo, mid);
+    const __m256i acc = horizontal_taps<R>(
+        wh, lo, mid, _mm256_mullo_epi16(wh[0], window<R>(lo, mid)));
+    filtered = _mm256_srli_epi16(_mm256_add_epi16(acc, _mm256_set1_epi16(32)),
+                                 6);
+  };
+
+  __m256i filtered[kTaps], raw[kTaps];
+  for (int k = 1; k < kTaps; k++) fetch(y0 - R + k - 1, filtered[k], raw[k]);
+  const __m256i lanes = _mm256_cmpgt_epi16(
+      _mm256_set1_epi16(static_cast<short>(n)),
+      _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  const __m256i above_minimum =
+      _mm256_set1_epi16(static_cast<short>(in.threshold + 1));
+  const __m256i raw_minimum = _mm256_set1_epi16(in.raw_minimum);
+  __m256i counts = _mm256_setzero_si256();
+  __m256i masses_lo = _mm256_setzero_si256();
+  __m256i masses_hi = _mm256_setzero_si256();
+  uint32_t moving = 0;
+  for (int y = y0; y < y1; y++) {
+    for (int k = 0; k + 1 < kTaps; k++) {
+      filtered[k] = filtered[k + 1];
+      raw[k] = raw[k + 1];
+    }
+    fetch(y + R, filtered[kTaps - 1], raw[kTaps - 1]);
+    __m256i v = _mm256_mullo_epi16(wv[0], filtered[R]);
+    for (int k = 1; k <= R; k++)
+      v = _mm256_add_epi16(
+          v, _mm256_mullo_epi16(
+                 wv[k], _mm256_add_epi16(filtered[R - k], filtered[R + k])));
+    // Unsigned comparisons: v > threshold, raw >= raw_minimum.
+    const __m256i above = _mm256_and_si256(
+        lanes, _mm256_cmpeq_epi16(_mm256_max_epu16(v, above_minimum), v));
+    const __m256i moves = _mm256_and_si256(
+        above,
+        _mm256_cmpeq_epi16(_mm256_max_epu16(raw[R], raw_minimum), raw[R]));
+    const __m256i kept = _mm256_and_si256(above, v);
+    counts = _mm256_sub_epi16(counts, moves);
+    const __m256i kept_lo = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(kept));
+    const __m256i kept_hi =
+        _mm256_cvtepu16_epi32(_mm256_extracti128_si256(kept, 1));
+    masses_lo = _mm256_add_epi32(masses_lo, kept_lo);
+    masses_hi = _mm256_add_epi32(masses_hi, kept_hi);
+    const auto count = static_cast<uint32_t>(
+        __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(moves))) /
+        2);
+    moving += count;
+    if (row_count) {
+      const __m256i sum = _mm256_add_epi32(kept_lo, kept_hi);
+      __m128i s = _mm_add_epi32(_mm256_castsi256_si128(sum),
+                                _mm256_extracti128_si256(sum, 1));
+      s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0x4e));
+      s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xb1));
+      row_count[y - y0] += static_cast<int32_t>(count);
+      row_mass[y - y0] +=
+          static_cast<float>(static_cast<uint32_t>(_mm_cvtsi128_si32(s)));
+    }
+  }
+  alignas(32) uint16_t count_lanes[16];
+  alignas(32) uint32_t mass_lanes[16];
+  _mm256_store_si256(reinterpret_cast<__m256i *>(count_lanes), counts);
+  _mm256_store_si256(reinterpret_cast<__m256i *>(mass_lanes), masses_lo);
+  _mm256_store_si256(reinterpret_cast<__m256i *>(mass_lanes + 8), masses_hi);
+  for (int i = 0; i < n; i++) {
+    column_count[i] = static_cast<uint16_t>(column_count[i] + count_lanes[i]);
+    column_mass[i] += mass_lanes[i];
+  }
+  return moving;
+}
+
+#endif
+
+}  // namespace
+
+uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
+                       uint16_t *__restrict column_count,
+                       uint32_t *__restrict column_mass, int32_t *row_count,
+                       float *row_mass) {
+#if defined(__AVX2__)
+  uint32_t moving = 0;
+  if (with_fixed_radius(2 * in.radius + 1, [&](auto r) {
+        moving = project_strip_fixed<decltype(r)::value>(
+            in, x0, n, y0, y1, column_count, column_mass, row_count, row_mass);
+      }))
+    return moving;
+#endif
+  return project_strip_rows(in, x0, n, y0, y1, column_count, column_mass,
+                            row_count, row_mass);
 }
 
 }  // namespace RELDISP_KERNELS_VARIANT

@@ -10,8 +10,9 @@ namespace kernels {
 
 #define RELDISP_DECLARE_VARIANT(ns)                                            \
   namespace ns {                                                               \
-  void difference_copy_and_sum(const uint8_t *, const uint8_t *, uint16_t,     \
-                               uint8_t *, uint32_t *, int);                    \
+  void difference_copy_and_block_sums(const uint8_t *, ptrdiff_t,             \
+                                      const uint8_t *, uint8_t *, ptrdiff_t,   \
+                                      int, uint16_t, uint32_t *, int);         \
   void difference(const uint8_t *, const uint8_t *, uint16_t, uint8_t *, int); \
   void filter_row(const uint8_t *, const uint16_t *, int, int, uint16_t *);    \
   void filter_column(const uint16_t *const *, const uint16_t *, int, int,      \
@@ -23,6 +24,8 @@ namespace kernels {
                                 int, const uint8_t *, int, uint16_t, uint8_t,  \
                                 uint16_t *, uint32_t *, uint32_t *,            \
                                 uint16_t *);                                   \
+  uint32_t project_strip(const StripInput &, int, int, int, int, uint16_t *,   \
+                         uint32_t *, int32_t *, float *);                      \
   }
 
 RELDISP_DECLARE_VARIANT(baseline)
@@ -47,11 +50,13 @@ bool use_avx2() {
 #define RELDISP_DISPATCH(call) (baseline::call)
 #endif
 
-void difference_copy_and_sum(const uint8_t *cur, const uint8_t *ref,
-                             uint16_t gain_q8, uint8_t *copy, uint32_t *sums,
-                             int width) {
-  RELDISP_DISPATCH(
-      difference_copy_and_sum(cur, ref, gain_q8, copy, sums, width));
+void difference_copy_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
+                                    const uint8_t *ref, uint8_t *copy,
+                                    ptrdiff_t stride, int rows,
+                                    uint16_t gain_q8, uint32_t *sums,
+                                    int width) {
+  RELDISP_DISPATCH(difference_copy_and_block_sums(
+      cur, cur_stride, ref, copy, stride, rows, gain_q8, sums, width));
 }
 
 void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,
@@ -87,6 +92,13 @@ int filter_column_and_project(const uint16_t *const *rows,
   return RELDISP_DISPATCH(filter_column_and_project(
       rows, weights, taps, raw, width, threshold, raw_minimum, column_count,
       column_mass, row_mass, scratch));
+}
+
+uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
+                       uint16_t *column_count, uint32_t *column_mass,
+                       int32_t *row_count, float *row_mass) {
+  return RELDISP_DISPATCH(project_strip(in, x0, n, y0, y1, column_count,
+                                        column_mass, row_count, row_mass));
 }
 
 }  // namespace kernels

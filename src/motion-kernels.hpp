@@ -6,6 +6,7 @@
 
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace reldisp {
@@ -23,11 +24,15 @@ inline int scaled(uint8_t value, uint16_t gain_q8) {
   return v > 255 ? 255 : v;
 }
 
-// d = |cur[x] - ref[x] * gain| is added to sums[x / 4], and copy[x] =
-// cur[x]: the coarse pass, at about the cost of copying the row.
-void difference_copy_and_sum(const uint8_t *cur, const uint8_t *ref,
-                             uint16_t gain_q8, uint8_t *copy, uint32_t *sums,
-                             int width);
+// The coarse pass over one row of blocks (rows <= 4 rows of the frame):
+// sums[x / 4] = the sum of d = |cur - ref * gain| over the block's pixels,
+// and each row of cur is copied into copy (which has ref's stride), at
+// about the cost of the copy.
+void difference_copy_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
+                                    const uint8_t *ref, uint8_t *copy,
+                                    ptrdiff_t stride, int rows,
+                                    uint16_t gain_q8, uint32_t *sums,
+                                    int width);
 
 // diff[x] = |cur[x] - ref[x] * gain|.
 void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,
@@ -59,6 +64,36 @@ int filter_column_and_project(const uint16_t *const *rows,
                               uint8_t raw_minimum, uint16_t *column_count,
                               uint32_t *column_mass, uint32_t *row_mass,
                               uint16_t *scratch);
+
+// A strip of a frame's difference, filtered, thresholded and projected in
+// one call: the bands along a region's edges are narrow, and row by row
+// they would cost more in calls than in pixels.
+constexpr int kStripWidth = 16;
+
+struct StripInput {
+  const uint8_t *cur;  // the frame
+  ptrdiff_t cur_stride;
+  const uint8_t *ref;  // the reference, the frame's size
+  ptrdiff_t ref_stride;
+  int width, height;
+  uint16_t gain_q8;
+  const uint16_t *weights_h;  // 2 * radius + 1 each, as filter_row() and
+  const uint16_t *weights_v;  // filter_column() take them
+  int radius;
+  uint16_t threshold;
+  uint8_t raw_minimum;
+};
+
+// Columns [x0, x0 + n) (n <= kStripWidth) and rows [y0, y1) of the filtered
+// difference, with the frame's edge pixels repeated beyond it, exactly as
+// difference(), filter_row(), filter_column() and threshold_and_project()
+// would give them: moving pixels are added to column_count[0, n), above
+// values to column_mass[0, n) and, when row_count is not null, to
+// row_count[0, y1 - y0) and row_mass[0, y1 - y0).  Returns the moving
+// pixels.
+uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
+                       uint16_t *column_count, uint32_t *column_mass,
+                       int32_t *row_count, float *row_mass);
 
 }  // namespace kernels
 }  // namespace reldisp

@@ -17,6 +17,7 @@ core_suites = {
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity',
   ]],
+  'kernels' : ['test-kernels.cpp', 60, ['strip-matches-definition']],
 }
 
 foreach prefix, spec : core_suites

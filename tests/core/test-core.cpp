@@ -351,39 +351,53 @@ void test_edges_at_known_positions() {
 }
 
 void test_against_reference() {
-  const int width = 157, height = 83;
   Texture background(7, 110, 60, 9), object(8, 140, 70, 7);
   std::mt19937 rng(99);
-  for (int padding : {0, 19}) {
-    for (double sigma : {0.0, 1.0, 1.7}) {
-      ReldispParams p;
-      reldisp_params_init_defaults(&p);
-      p.blur_sigma = sigma;
-      p.threshold = 12;
-      Analyzer a(&p);
-      Image previous(width, height, padding), current(width, height, padding);
-      for (int frame = 0; frame < 6; frame++) {
-        const double x = 30 + 7.3 * frame;
-        synthetic::render(current, &background, 0, {x, 20, x + 40, 70}, &object,
-                          0);
-        synthetic::add_noise(current, 2.0, rng);
-        const ReldispResult r = a.process(current, current, frame * kFrameNs);
-        if (frame > 0) {
-          const ReferenceBox ref =
-              reference_motion(previous, current, sigma, 12.0, p.min_pixels);
-          const ReldispCameraMotion &m = r.cameras[0];
-          g_assert_cmpint(m.motion, ==, ref.motion);
-          g_assert_true(ref.motion);
-          g_assert_cmpfloat_with_epsilon(m.x0, ref.x0, kReferenceTolerance);
-          g_assert_cmpfloat_with_epsilon(m.x1, ref.x1, kReferenceTolerance);
-          g_assert_cmpfloat_with_epsilon(m.y0, ref.y0, kReferenceTolerance);
-          g_assert_cmpfloat_with_epsilon(m.y1, ref.y1, kReferenceTolerance);
-          // A handful of pixels within float rounding of the threshold.
-          g_assert_cmpint(
-              std::labs(static_cast<long>(m.moving_pixels) - ref.moving), <=,
-              3);
+  // A small mover is filtered at full resolution: its moving pixels are
+  // counted.  A large one only in bands along its edges: its extremities
+  // are still exact, its moving pixels partly estimated from the blocks.
+  struct Case {
+    int width, height;
+    double object_width, top, bottom, step;
+    long moving_tolerance_percent;
+  };
+  for (const Case c : {Case{157, 83, 40, 20, 70, 7.3, 0},
+                       Case{400, 300, 150, 40, 260, 9.1, 10}}) {
+    for (int padding : {0, 19}) {
+      for (double sigma : {0.0, 1.0, 1.7}) {
+        ReldispParams p;
+        reldisp_params_init_defaults(&p);
+        p.blur_sigma = sigma;
+        p.threshold = 12;
+        Analyzer a(&p);
+        Image previous(c.width, c.height, padding);
+        Image current(c.width, c.height, padding);
+        for (int frame = 0; frame < 6; frame++) {
+          const double x = 30 + c.step * frame;
+          synthetic::render(current, &background, 0,
+                            {x, c.top, x + c.object_width, c.bottom}, &object,
+                            0);
+          synthetic::add_noise(current, 2.0, rng);
+          const ReldispResult r = a.process(current, current, frame * kFrameNs);
+          if (frame > 0) {
+            const ReferenceBox ref =
+                reference_motion(previous, current, sigma, 12.0, p.min_pixels);
+            const ReldispCameraMotion &m = r.cameras[0];
+            g_assert_cmpint(m.motion, ==, ref.motion);
+            g_assert_true(ref.motion);
+            g_assert_cmpfloat_with_epsilon(m.x0, ref.x0, kReferenceTolerance);
+            g_assert_cmpfloat_with_epsilon(m.x1, ref.x1, kReferenceTolerance);
+            g_assert_cmpfloat_with_epsilon(m.y0, ref.y0, kReferenceTolerance);
+            g_assert_cmpfloat_with_epsilon(m.y1, ref.y1, kReferenceTolerance);
+            // A handful of pixels within float rounding of the threshold.
+            const long off =
+                std::labs(static_cast<long>(m.moving_pixels) - ref.moving);
+            g_assert_cmpint(off, <=,
+                            std::max(3L, ref.moving *
+                                             c.moving_tolerance_percent / 100));
+          }
+          previous = current;
         }
-        previous = current;
       }
     }
   }

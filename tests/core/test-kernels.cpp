@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// The strip kernel against the motion pass's definition written out pixel
+// by pixel: both instruction sets, every radius, strips at the frame's
+// edges and narrower than a full strip, with and without gain.
+
+#include <glib.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "camera-motion.hpp"
+#include "motion-kernels.hpp"
+
+namespace reldisp {
+namespace kernels {
+namespace baseline {
+uint32_t project_strip(const StripInput &, int, int, int, int, uint16_t *,
+                       uint32_t *, int32_t *, float *);
+}  // namespace baseline
+}  // namespace kernels
+}  // namespace reldisp
+
+namespace {
+
+using reldisp::kernels::StripInput;
+
+struct Projection {
+  std::vector<uint16_t> column_count;
+  std::vector<uint32_t> column_mass;
+  std::vector<int32_t> row_count;
+  std::vector<float> row_mass;
+  uint32_t moving = 0;
+};
+
+// The definition: the difference with the edge pixels repeated, filtered
+// along rows to 1/4 grey level, then along columns, thresholded.
+Projection reference(const StripInput &in, int x0, int n, int y0, int y1) {
+  const int r = in.radius, taps = 2 * r + 1;
+  auto difference = [&](int x, int y) {
+    x = std::clamp(x, 0, in.width - 1);
+    y = std::clamp(y, 0, in.height - 1);
+    const int a = in.cur[y * in.cur_stride + x];
+    const int b =
+        std::min(255, (in.ref[y * in.ref_stride + x] * in.gain_q8 + 128) >> 8);
+    return a > b ? a - b : b - a;
+  };
+  auto along_row = [&](int x, int y) {
+    int acc = 0;
+    for (int k = 0; k < taps; k++)
+      acc += in.weights_h[k] * difference(x - r + k, y);
+    return (acc + 32) >> 6;
+  };
+  Projection p;
+  p.column_count.assign(n, 0);
+  p.column_mass.assign(n, 0);
+  p.row_count.assign(y1 - y0, 0);
+  p.row_mass.assign(y1 - y0, 0.0f);
+  for (int y = y0; y < y1; y++)
+    for (int i = 0; i < n; i++) {
+      int v = 0;
+      for (int k = 0; k < taps; k++)
+        v += in.weights_v[k] * along_row(x0 + i, y - r + k);
+      if (v <= in.threshold) continue;
+      p.column_mass[i] += v;
+      p.row_mass[y - y0] += v;
+      if (difference(x0 + i, y) >= in.raw_minimum) {
+        p.column_count[i]++;
+        p.row_count[y - y0]++;
+        p.moving++;
+      }
+    }
+  return p;
+}
+
+template <typename Kernel>
+Projection run(Kernel kernel, const StripInput &in, int x0, int n, int y0,
+               int y1) {
+  Projection p;
+  // Added to, not written: start from known values.
+  p.column_count.assign(n, 3);
+  p.column_mass.assign(n, 5);
+  p.row_count.assign(y1 - y0, 7);
+  p.row_mass.assign(y1 - y0, 11.0f);
+  p.moving = kernel(in, x0, n, y0, y1, p.column_count.data(),
+                    p.column_mass.data(), p.row_count.data(), p.row_mass.data());
+  for (auto &c : p.column_count) c -= 3;
+  for (auto &m : p.column_mass) m -= 5;
+  for (auto &c : p.row_count) c -= 7;
+  for (auto &m : p.row_mass) m -= 11.0f;
+  return p;
+}
+
+void expect_equal(const Projection &got, const Projection &want) {
+  g_assert_cmpuint(got.moving, ==, want.moving);
+  for (size_t i = 0; i < want.column_count.size(); i++) {
+    g_assert_cmpuint(got.column_count[i], ==, want.column_count[i]);
+    g_assert_cmpuint(got.column_mass[i], ==, want.column_mass[i]);
+  }
+  for (size_t i = 0; i < want.row_count.size(); i++) {
+    g_assert_cmpint(got.row_count[i], ==, want.row_count[i]);
+    g_assert_cmpfloat(got.row_mass[i], ==, want.row_mass[i]);
+  }
+}
+
+void test_strip_matches_definition() {
+  const int width = 61, height = 47, stride = 64;
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> level(0, 255), step(-40, 40);
+  std::vector<uint8_t> cur(stride * height), ref(stride * height);
+  // A smooth reference and a frame that differs from it in patches, so
+  // that the threshold falls inside the filtered values.
+  for (int y = 0; y < height; y++)
+    for (int x = 0; x < width; x++) {
+      ref[y * stride + x] = static_cast<uint8_t>((x * 3 + y * 5) % 256);
+      const bool patch = ((x / 7) + (y / 5)) % 3 == 0;
+      const int v = ref[y * stride + x] + (patch ? step(rng) : step(rng) / 8);
+      cur[y * stride + x] = static_cast<uint8_t>(std::clamp(v, 0, 255));
+    }
+  int checked = 0, with_moving = 0;
+  for (double sigma : {0.0, 0.5, 1.0, 1.5, 2.0, 3.0}) {
+    const std::vector<uint16_t> wh =
+        reldisp::filter_weights(sigma, reldisp::kHorizontalWeightSum);
+    const std::vector<uint16_t> wv =
+        reldisp::filter_weights(sigma, reldisp::kVerticalWeightSum);
+    for (uint16_t gain : {256, 230, 300}) {
+      StripInput in{cur.data(),
+                    stride,
+                    ref.data(),
+                    stride,
+                    width,
+                    height,
+                    gain,
+                    wh.data(),
+                    wv.data(),
+                    reldisp::filter_radius(sigma),
+                    static_cast<uint16_t>(6 * 256),
+                    7};
+      // At the left edge, inside, at the right edge, narrow, whole height.
+      const int strips[][4] = {{0, 16, 0, height},  {3, 16, 5, 30},
+                               {20, 16, 0, 12},     {45, 16, 10, height},
+                               {50, 11, 40, height}, {30, 1, 0, height},
+                               {12, 16, 20, 21}};
+      for (const auto &s : strips) {
+        const Projection want = reference(in, s[0], s[1], s[2], s[3]);
+        expect_equal(run(reldisp::kernels::project_strip, in, s[0], s[1],
+                         s[2], s[3]),
+                     want);
+        expect_equal(run(reldisp::kernels::baseline::project_strip, in, s[0],
+                         s[1], s[2], s[3]),
+                     want);
+        checked++;
+        with_moving += want.moving > 0;
+      }
+    }
+  }
+  g_assert_cmpint(checked, ==, 6 * 3 * 7);
+  // The comparison means something only if strips do have moving pixels.
+  g_assert_cmpint(with_moving, >, checked / 2);
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  g_test_init(&argc, &argv, nullptr);
+  g_test_add_func("/kernels/strip-matches-definition",
+                  test_strip_matches_definition);
+  return g_test_run();
+}
