@@ -706,32 +706,53 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   // The interior was not filtered: its moving pixels are estimated from the
   // coarse pass, as the region's moving-block area inside it times the
   // share of that area that moves in the bands.
-  const int ix0 = box.x0 + left, ix1 = box.x0 + right;
-  const int iy0 = box.y0 + top, iy1 = box.y0 + bottom;
-  uint64_t inside = 0, in_box = 0;
-  auto overlap = [](int a0, int a1, int b0, int b1) {
-    return std::max(0, std::min(a1, b1) - std::max(a0, b0));
-  };
-  for (size_t i = 0; i < runs_.size(); i++) {
-    if (run_component_[i] != label) continue;
-    const int by0 = runs_[i].y * kBlockSize, by1 = by0 + kBlockSize;
-    const int rows_inside = overlap(by0, by1, iy0, iy1);
-    const int rows_in_box = overlap(by0, by1, box.y0, box.y1);
-    const uint8_t *a =
-        active_.data() + static_cast<size_t>(runs_[i].y) * blocks_x_;
-    for (int x = runs_[i].x0; x < runs_[i].x1; x++) {
-      if (!a[x]) continue;
-      const int bx0 = x * kBlockSize, bx1 = bx0 + kBlockSize;
-      inside += static_cast<uint64_t>(overlap(bx0, bx1, ix0, ix1)) * rows_inside;
-      in_box +=
-          static_cast<uint64_t>(overlap(bx0, bx1, box.x0, box.x1)) * rows_in_box;
-    }
-  }
+  const uint64_t inside =
+      moving_block_area(label, box.x0 + left, box.x0 + right, box.y0 + top,
+                        box.y0 + bottom);
+  const uint64_t in_box =
+      moving_block_area(label, box.x0, box.x1, box.y0, box.y1);
   const uint64_t in_bands = in_box - inside;
   const double share =
       in_bands > 0 ? std::min(1.0, static_cast<double>(moving) / in_bands)
                    : 1.0;
   return moving + static_cast<uint32_t>(std::lround(share * inside));
+}
+
+uint64_t CameraMotion::moving_block_area(int label, int x0, int x1, int y0,
+                                         int y1) const {
+  if (x0 >= x1 || y0 >= y1) return 0;
+  // Whole blocks are counted a row at a time; at most two are cut.
+  const int whole_begin = (x0 + kBlockSize - 1) / kBlockSize;
+  const int whole_end = x1 / kBlockSize;
+  int cut[2], n_cut = 0;
+  if (x0 % kBlockSize) cut[n_cut++] = x0 / kBlockSize;
+  if (x1 % kBlockSize && (n_cut == 0 || cut[0] != (x1 - 1) / kBlockSize))
+    cut[n_cut++] = (x1 - 1) / kBlockSize;
+  auto overlap = [](int a0, int a1, int b0, int b1) {
+    return std::max(0, std::min(a1, b1) - std::max(a0, b0));
+  };
+  uint64_t area = 0;
+  for (size_t i = 0; i < runs_.size(); i++) {
+    const Run &run = runs_[i];
+    if (run_component_[i] != label) continue;
+    const int rows =
+        overlap(run.y * kBlockSize, (run.y + 1) * kBlockSize, y0, y1);
+    if (!rows) continue;
+    const uint8_t *a = active_.data() + static_cast<size_t>(run.y) * blocks_x_;
+    uint32_t whole = 0;
+    for (int x = std::max(run.x0, whole_begin); x < std::min(run.x1, whole_end);
+         x++)
+      whole += a[x];
+    area += static_cast<uint64_t>(whole) * kBlockSize * rows;
+    for (int k = 0; k < n_cut; k++) {
+      const int b = cut[k];
+      if (b >= run.x0 && b < run.x1 && a[b])
+        area += static_cast<uint64_t>(
+                    overlap(b * kBlockSize, (b + 1) * kBlockSize, x0, x1)) *
+                rows;
+    }
+  }
+  return area;
 }
 
 bool CameraMotion::measure_component(const ReldispPlane &frame,

@@ -104,6 +104,9 @@ class CameraMotion {
   uint32_t project_bands(const ReldispPlane &frame, const PixelBox &box,
                          int label, const MotionSettings &settings,
                          uint16_t gain_q8, Thresholds thresholds);
+  // The area of a component's moving blocks inside the pixel box
+  // [x0, x1) x [y0, y1).
+  uint64_t moving_block_area(int label, int x0, int x1, int y0, int y1) const;
   bool measure_component(const ReldispPlane &frame, const PixelBox &box,
                          int label, const MotionSettings &settings,
                          uint16_t gain_q8, Thresholds thresholds, uint8_t *mask,
