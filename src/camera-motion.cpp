@@ -292,7 +292,7 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
   block_sums_.resize(blocks_x_);
   active_.resize(static_cast<size_t>(blocks_x_) * blocks_y_);
-  row_active_.resize(blocks_y_);
+  row_span_.resize(blocks_y_);
   const int full_blocks = w / kBlockSize;
   const int last_columns = w - full_blocks * kBlockSize;
   for (int by = 0; by < blocks_y_; by++) {
@@ -307,18 +307,27 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
     const uint32_t *sums = block_sums_.data();
     const auto limit =
         static_cast<uint32_t>(block_threshold * rows * kBlockSize);
-    uint8_t any = 0;
-    for (int b = 0; b < full_blocks; b++) {
-      active[b] = sums[b] > limit;
-      any |= active[b];
-    }
-    if (last_columns) {
+    for (int b = 0; b < full_blocks; b++) active[b] = sums[b] > limit;
+    if (last_columns)
       active[full_blocks] =
           sums[full_blocks] >
           static_cast<uint32_t>(block_threshold * rows * last_columns);
-      any |= active[full_blocks];
-    }
-    row_active_[by] = any;
+    // The row's moving blocks lie in [first, last]: the later passes over
+    // the grid look only there.
+    Span &span = row_span_[by];
+    span = {0, 0};
+    int first = 0, last = blocks_x_ - 1;
+    uint64_t eight;
+    while (first + 8 <= blocks_x_ &&
+           (std::memcpy(&eight, active + first, 8), eight == 0))
+      first += 8;
+    while (first < blocks_x_ && !active[first]) first++;
+    if (first == blocks_x_) continue;
+    while (last - 8 >= first &&
+           (std::memcpy(&eight, active + last - 7, 8), eight == 0))
+      last -= 8;
+    while (!active[last]) last--;
+    span = {first, last + 1};
   }
 }
 
@@ -339,34 +348,42 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   // (an arm and a torso) and leaves a margin around each.
   grown_.resize(active_.size());
   grown_rows_.resize(active_.size());
+  grown_span_.resize(by);
   const int m = merge_blocks;
-  // Shifted ORs, whole rows at a time, so that the loops vectorise; rows
-  // with no moving block are skipped.
+  // Shifted ORs over the rows' spans, so that the loops vectorise and
+  // still columns cost nothing; outside its span a row is zero.
   for (int y = 0; y < by; y++) {
-    if (!row_active_[y]) continue;
+    const Span span = row_span_[y];
+    if (span.empty()) continue;
     const uint8_t *a = active_.data() + static_cast<size_t>(y) * bx;
     uint8_t *g = grown_rows_.data() + static_cast<size_t>(y) * bx;
-    std::memcpy(g, a, bx);
-    for (int k = 1; k <= m && k < bx; k++) {
-      for (int x = 0; x < bx - k; x++) g[x] |= a[x + k];
-      for (int x = k; x < bx; x++) g[x] |= a[x - k];
+    const int lo = std::max(0, span.x0 - m), hi = std::min(bx, span.x1 + m);
+    std::memcpy(g + lo, a + lo, hi - lo);
+    for (int k = 1; k <= m; k++) {
+      for (int x = lo; x < std::min(hi, bx - k); x++) g[x] |= a[x + k];
+      for (int x = std::max(lo, k); x < hi; x++) g[x] |= a[x - k];
     }
   }
-  grown_any_.assign(by, 0);
   for (int y = 0; y < by; y++) {
     uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
-    bool first = true;
-    for (int k = std::max(0, y - m); k <= std::min(by - 1, y + m); k++) {
-      if (!row_active_[k]) continue;
-      const uint8_t *h = grown_rows_.data() + static_cast<size_t>(k) * bx;
-      if (first) {
-        std::memcpy(g, h, bx);
-        first = false;
-      } else {
-        for (int x = 0; x < bx; x++) g[x] |= h[x];
-      }
+    const int k0 = std::max(0, y - m), k1 = std::min(by - 1, y + m);
+    Span grown{bx, 0};
+    for (int k = k0; k <= k1; k++) {
+      const Span span = row_span_[k];
+      if (span.empty()) continue;
+      grown.x0 = std::min(grown.x0, std::max(0, span.x0 - m));
+      grown.x1 = std::max(grown.x1, std::min(bx, span.x1 + m));
     }
-    grown_any_[y] = !first;
+    grown_span_[y] = grown.empty() ? Span{0, 0} : grown;
+    if (grown.empty()) continue;
+    std::memset(g + grown.x0, 0, grown.x1 - grown.x0);
+    for (int k = k0; k <= k1; k++) {
+      const Span span = row_span_[k];
+      if (span.empty()) continue;
+      const uint8_t *h = grown_rows_.data() + static_cast<size_t>(k) * bx;
+      const int lo = std::max(0, span.x0 - m), hi = std::min(bx, span.x1 + m);
+      for (int x = lo; x < hi; x++) g[x] |= h[x];
+    }
   }
 
   // Runs of grown blocks, joined with the overlapping runs of the row above.
@@ -383,11 +400,12 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
     const uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
     const size_t row_begin = runs_.size();
     // Rows with nothing grown are skipped whole.
-    int x = grown_any_[y] ? 0 : bx;
-    while (x < bx) {
+    int x = grown_span_[y].x0;
+    const int end = grown_span_[y].x1;
+    while (x < end) {
       // Mostly still: skip eight blocks at a time.
       uint64_t eight;
-      if (x + 8 <= bx && (std::memcpy(&eight, g + x, 8), eight == 0)) {
+      if (x + 8 <= end && (std::memcpy(&eight, g + x, 8), eight == 0)) {
         x += 8;
         continue;
       }
@@ -397,10 +415,10 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
       }
       const int start = x;
       // Through moving stretches eight blocks at a time too.
-      while (x + 8 <= bx &&
+      while (x + 8 <= end &&
              (std::memcpy(&eight, g + x, 8), eight == 0x0101010101010101ULL))
         x += 8;
-      while (x < bx && g[x]) x++;
+      while (x < end && g[x]) x++;
       const int index = static_cast<int>(runs_.size());
       runs_.push_back({y, start, x, index});
       for (size_t j = above_begin; j < above_end; j++) {

@@ -134,9 +134,14 @@ class CameraMotion {
   int blocks_y_ = 0;
   std::vector<uint32_t> block_sums_;
   std::vector<uint8_t> active_;
-  std::vector<uint8_t> row_active_;  // per block row: any block moves
-  std::vector<uint8_t> grown_any_;   // per block row: any grown block
+  // Blocks [x0, x1) of a row of blocks, outside which it has none set.
+  struct Span {
+    int x0, x1;
+    bool empty() const { return x0 >= x1; }
+  };
+  std::vector<Span> row_span_;  // of the moving blocks, per block row
   std::vector<uint8_t> grown_;
+  std::vector<Span> grown_span_;
   std::vector<uint8_t> grown_rows_;  // grown along rows only
   struct Run {
     int y, x0, x1;  // [x0, x1) in blocks
