@@ -299,15 +299,13 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
     const int y = by * kBlockSize;
     const int rows = std::min(kBlockSize, h - y);
     const size_t row = static_cast<size_t>(y) * w;
+    uint8_t *active = active_.data() + static_cast<size_t>(by) * blocks_x_;
+    const uint32_t *sums = block_sums_.data();
     kernels::difference_copy_and_block_sums(
         frame.data + static_cast<ptrdiff_t>(y) * frame.stride, frame.stride,
         reference_.data() + row, next_reference_.data() + row, w, rows,
-        gain_q8, block_sums_.data(), w);
-    uint8_t *active = active_.data() + static_cast<size_t>(by) * blocks_x_;
-    const uint32_t *sums = block_sums_.data();
-    const auto limit =
-        static_cast<uint32_t>(block_threshold * rows * kBlockSize);
-    for (int b = 0; b < full_blocks; b++) active[b] = sums[b] > limit;
+        gain_q8, static_cast<uint32_t>(block_threshold * rows * kBlockSize),
+        block_sums_.data(), active, w);
     if (last_columns)
       active[full_blocks] =
           sums[full_blocks] >

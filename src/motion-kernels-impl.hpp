@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <type_traits>
 
 #include "motion-kernels.hpp"
@@ -37,8 +38,9 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
                                     const uint8_t *__restrict ref,
                                     uint8_t *__restrict copy,
                                     ptrdiff_t stride, int rows,
-                                    uint16_t gain_q8, uint32_t *__restrict sums,
-                                    int width) {
+                                    uint16_t gain_q8, uint32_t limit,
+                                    uint32_t *__restrict sums,
+                                    uint8_t *__restrict active, int width) {
   int x = 0;
 #if defined(__AVX2__)
   if (gain_q8 == 256) {
@@ -47,6 +49,7 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
     // block i, so no shuffle is needed, and the sums are written once.
     const __m256i ones8 = _mm256_set1_epi8(1);
     const __m256i ones16 = _mm256_set1_epi16(1);
+    const __m256i limits = _mm256_set1_epi32(static_cast<int>(limit));
     for (; x + 32 <= width; x += 32) {
       __m256i pairs = _mm256_setzero_si256();
       for (int k = 0; k < rows; k++) {
@@ -69,8 +72,20 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
             _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
         pairs = _mm256_add_epi16(pairs, _mm256_maddubs_epi16(d, ones8));
       }
-      _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + x / 4),
-                          _mm256_madd_epi16(pairs, ones16));
+      const __m256i quads = _mm256_madd_epi16(pairs, ones16);
+      _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + x / 4), quads);
+      // Eight blocks' flags: 32-bit masks narrowed to bytes, four in each
+      // 128-bit lane.
+      const __m256i moving = _mm256_and_si256(
+          _mm256_cmpgt_epi32(quads, limits), _mm256_set1_epi32(1));
+      const __m256i zero = _mm256_setzero_si256();
+      const __m256i bytes =
+          _mm256_packs_epi16(_mm256_packs_epi32(moving, zero), zero);
+      const uint32_t low = static_cast<uint32_t>(_mm256_extract_epi32(bytes, 0));
+      const uint32_t high =
+          static_cast<uint32_t>(_mm256_extract_epi32(bytes, 4));
+      std::memcpy(active + x / 4, &low, 4);
+      std::memcpy(active + x / 4 + 4, &high, 4);
     }
   }
 #endif
@@ -91,7 +106,7 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
         o[i] = c[i];
       }
     }
-  }
+  }  for (int b = x / 4; b < width / 4; b++) active[b] = sums[b] > limit;
 }
 
 void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,
