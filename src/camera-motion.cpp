@@ -303,8 +303,8 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
     const uint32_t *sums = block_sums_.data();
     kernels::difference_copy_and_block_sums(
         frame.data + static_cast<ptrdiff_t>(y) * frame.stride, frame.stride,
-        reference_.data() + row, next_reference_.data() + row, w, rows,
-        gain_q8, static_cast<uint32_t>(block_threshold * rows * kBlockSize),
+        reference_.data() + row, next_reference_.data() + row, w, rows, gain_q8,
+        static_cast<uint32_t>(block_threshold * rows * kBlockSize),
         block_sums_.data(), active, w);
     if (last_columns)
       active[full_blocks] =
@@ -443,8 +443,8 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
     while (last >= first && !a[last]) last--;
     const Component piece =
         first <= last
-            ? Component{run.x0, run.y, run.x1, run.y + 1,
-                        first, run.y, last + 1, run.y + 1}
+            ? Component{run.x0, run.y, run.x1,   run.y + 1,
+                        first,  run.y, last + 1, run.y + 1}
             : Component{run.x0, run.y, run.x1, run.y + 1, bx, by, 0, 0};
     int &c = component_of[r];
     if (c < 0) {
@@ -722,9 +722,8 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   // The interior was not filtered: its moving pixels are estimated from the
   // coarse pass, as the region's moving-block area inside it times the
   // share of that area that moves in the bands.
-  const uint64_t inside =
-      moving_block_area(label, box.x0 + left, box.x0 + right, box.y0 + top,
-                        box.y0 + bottom);
+  const uint64_t inside = moving_block_area(
+      label, box.x0 + left, box.x0 + right, box.y0 + top, box.y0 + bottom);
   const uint64_t in_box =
       moving_block_area(label, box.x0, box.x1, box.y0, box.y1);
   const uint64_t in_bands = in_box - inside;

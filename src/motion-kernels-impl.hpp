@@ -36,9 +36,8 @@ inline uint8_t compensated_difference(uint8_t a, uint8_t reference,
 void difference_copy_and_block_sums(const uint8_t *__restrict cur,
                                     ptrdiff_t cur_stride,
                                     const uint8_t *__restrict ref,
-                                    uint8_t *__restrict copy,
-                                    ptrdiff_t stride, int rows,
-                                    uint16_t gain_q8, uint32_t limit,
+                                    uint8_t *__restrict copy, ptrdiff_t stride,
+                                    int rows, uint16_t gain_q8, uint32_t limit,
                                     uint32_t *__restrict sums,
                                     uint8_t *__restrict active, int width) {
   int x = 0;
@@ -54,14 +53,15 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
       __m256i pairs = _mm256_setzero_si256();
       for (int k = 0; k < rows; k++) {
         // Four rows at a time are four streams each way, more than the
-        // hardware prefetcher follows: the next row of blocks is asked for.
-        _mm_prefetch(reinterpret_cast<const char *>(cur + (k + rows) *
-                                                              cur_stride +
-                                                    x),
-                     _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char *>(ref + (k + rows) * stride +
-                                                    x),
-                     _MM_HINT_T0);
+        // hardware prefetcher follows: the next row of blocks is asked for
+        // (the copy's for writing).
+        _mm_prefetch(
+            reinterpret_cast<const char *>(cur + (k + rows) * cur_stride + x),
+            _MM_HINT_T0);
+        _mm_prefetch(
+            reinterpret_cast<const char *>(ref + (k + rows) * stride + x),
+            _MM_HINT_T0);
+        __builtin_prefetch(copy + (k + rows) * stride + x, 1);
         const __m256i a = _mm256_loadu_si256(
             reinterpret_cast<const __m256i *>(cur + k * cur_stride + x));
         const __m256i b = _mm256_loadu_si256(
@@ -76,12 +76,13 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
       _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + x / 4), quads);
       // Eight blocks' flags: 32-bit masks narrowed to bytes, four in each
       // 128-bit lane.
-      const __m256i moving = _mm256_and_si256(
-          _mm256_cmpgt_epi32(quads, limits), _mm256_set1_epi32(1));
+      const __m256i moving = _mm256_and_si256(_mm256_cmpgt_epi32(quads, limits),
+                                              _mm256_set1_epi32(1));
       const __m256i zero = _mm256_setzero_si256();
       const __m256i bytes =
           _mm256_packs_epi16(_mm256_packs_epi32(moving, zero), zero);
-      const uint32_t low = static_cast<uint32_t>(_mm256_extract_epi32(bytes, 0));
+      const uint32_t low =
+          static_cast<uint32_t>(_mm256_extract_epi32(bytes, 0));
       const uint32_t high =
           static_cast<uint32_t>(_mm256_extract_epi32(bytes, 4));
       std::memcpy(active + x / 4, &low, 4);
@@ -106,7 +107,8 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
         o[i] = c[i];
       }
     }
-  }  for (int b = x / 4; b < width / 4; b++) active[b] = sums[b] > limit;
+  }
+  for (int b = x / 4; b < width / 4; b++) active[b] = sums[b] > limit;
 }
 
 void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,
@@ -316,8 +318,8 @@ void strip_difference_row(const StripInput &in, int first, int count, int y,
 }
 
 // Any radius, one instruction set: a ring of difference and filtered rows.
-uint32_t project_strip_rows(const StripInput &in, int x0, int n, int y0,
-                            int y1, uint16_t *__restrict column_count,
+uint32_t project_strip_rows(const StripInput &in, int x0, int n, int y0, int y1,
+                            uint16_t *__restrict column_count,
                             uint32_t *__restrict column_mass,
                             int32_t *row_count, float *row_mass) {
   const int r = in.radius, taps = 2 * r + 1;
@@ -376,8 +378,9 @@ inline __m256i horizontal_taps(const __m256i *w, __m256i lo, __m256i mid,
     return acc;
   } else {
     acc = _mm256_add_epi16(
-        acc, _mm256_mullo_epi16(w[K], _mm256_add_epi16(window<R - K>(lo, mid),
-                                                       window<R + K>(lo, mid))));
+        acc,
+        _mm256_mullo_epi16(w[K], _mm256_add_epi16(window<R - K>(lo, mid),
+                                                  window<R + K>(lo, mid))));
     return horizontal_taps<R, K + 1>(w, lo, mid, acc);
   }
 }
@@ -418,8 +421,8 @@ uint32_t project_strip_fixed(const StripInput &in, int x0, int n, int y0,
     raw = window<R>(lo, mid);
     const __m256i acc = horizontal_taps<R>(
         wh, lo, mid, _mm256_mullo_epi16(wh[0], window<R>(lo, mid)));
-    filtered = _mm256_srli_epi16(_mm256_add_epi16(acc, _mm256_set1_epi16(32)),
-                                 6);
+    filtered =
+        _mm256_srli_epi16(_mm256_add_epi16(acc, _mm256_set1_epi16(32)), 6);
   };
 
   __m256i filtered[kTaps], raw[kTaps];

@@ -10,7 +10,7 @@ namespace kernels {
 
 #define RELDISP_DECLARE_VARIANT(ns)                                            \
   namespace ns {                                                               \
-  void difference_copy_and_block_sums(const uint8_t *, ptrdiff_t,             \
+  void difference_copy_and_block_sums(const uint8_t *, ptrdiff_t,              \
                                       const uint8_t *, uint8_t *, ptrdiff_t,   \
                                       int, uint16_t, uint32_t, uint32_t *,     \
                                       uint8_t *, int);                         \

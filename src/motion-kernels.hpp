@@ -33,8 +33,7 @@ void difference_copy_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
                                     const uint8_t *ref, uint8_t *copy,
                                     ptrdiff_t stride, int rows,
                                     uint16_t gain_q8, uint32_t limit,
-                                    uint32_t *sums, uint8_t *active,
-                                    int width);
+                                    uint32_t *sums, uint8_t *active, int width);
 
 // diff[x] = |cur[x] - ref[x] * gain|.
 void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,

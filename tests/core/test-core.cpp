@@ -392,9 +392,9 @@ void test_against_reference() {
             // A handful of pixels within float rounding of the threshold.
             const long off =
                 std::labs(static_cast<long>(m.moving_pixels) - ref.moving);
-            g_assert_cmpint(off, <=,
-                            std::max(3L, ref.moving *
-                                             c.moving_tolerance_percent / 100));
+            g_assert_cmpint(
+                off, <=,
+                std::max(3L, ref.moving * c.moving_tolerance_percent / 100));
           }
           previous = current;
         }

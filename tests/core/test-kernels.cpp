@@ -84,8 +84,9 @@ Projection run(Kernel kernel, const StripInput &in, int x0, int n, int y0,
   p.column_mass.assign(n, 5);
   p.row_count.assign(y1 - y0, 7);
   p.row_mass.assign(y1 - y0, 11.0f);
-  p.moving = kernel(in, x0, n, y0, y1, p.column_count.data(),
-                    p.column_mass.data(), p.row_count.data(), p.row_mass.data());
+  p.moving =
+      kernel(in, x0, n, y0, y1, p.column_count.data(), p.column_mass.data(),
+             p.row_count.data(), p.row_mass.data());
   for (auto &c : p.column_count) c -= 3;
   for (auto &m : p.column_mass) m -= 5;
   for (auto &c : p.row_count) c -= 7;
@@ -139,15 +140,15 @@ void test_strip_matches_definition() {
                     static_cast<uint16_t>(6 * 256),
                     7};
       // At the left edge, inside, at the right edge, narrow, whole height.
-      const int strips[][4] = {{0, 16, 0, height},  {3, 16, 5, 30},
-                               {20, 16, 0, 12},     {45, 16, 10, height},
+      const int strips[][4] = {{0, 16, 0, height},   {3, 16, 5, 30},
+                               {20, 16, 0, 12},      {45, 16, 10, height},
                                {50, 11, 40, height}, {30, 1, 0, height},
                                {12, 16, 20, 21}};
       for (const auto &s : strips) {
         const Projection want = reference(in, s[0], s[1], s[2], s[3]);
-        expect_equal(run(reldisp::kernels::project_strip, in, s[0], s[1],
-                         s[2], s[3]),
-                     want);
+        expect_equal(
+            run(reldisp::kernels::project_strip, in, s[0], s[1], s[2], s[3]),
+            want);
         expect_equal(run(reldisp::kernels::baseline::project_strip, in, s[0],
                          s[1], s[2], s[3]),
                      want);
