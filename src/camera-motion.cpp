@@ -419,9 +419,11 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
       while (x < end && g[x]) x++;
       const int index = static_cast<int>(runs_.size());
       runs_.push_back({y, start, x, index});
-      for (size_t j = above_begin; j < above_end; j++) {
-        const Run &r = runs_[j];
-        if (r.x1 <= start || r.x0 >= x) continue;
+      // Both rows' runs are in order: the ones above that end before this
+      // one starts are done with for the rest of the row too.
+      while (above_begin < above_end && runs_[above_begin].x1 <= start)
+        above_begin++;
+      for (size_t j = above_begin; j < above_end && runs_[j].x0 < x; j++) {
         const int a = root(index), b = root(static_cast<int>(j));
         if (a != b) runs_[std::max(a, b)].parent = std::min(a, b);
       }
