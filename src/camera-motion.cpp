@@ -340,48 +340,78 @@ void CameraMotion::Component::take_in(const Component &o) {
   active_y1 = std::max(active_y1, o.active_y1);
 }
 
+namespace {
+
+// bits |= (bits << step) | (bits >> step) along a row of nw words, bit x of
+// the row being bit x % 64 of word x / 64; scratch holds nw words.
+void shift_or(uint64_t *bits, int nw, int step, uint64_t *scratch) {
+  std::copy(bits, bits + nw, scratch);
+  const int words = step / 64, offset = step % 64;
+  for (int i = 0; i < nw; i++) {
+    uint64_t from_below = 0, from_above = 0;  // bits x - step, x + step
+    const int lo = i - words, hi = i + words;
+    if (lo >= 0) {
+      from_below = scratch[lo] << offset;
+      if (offset && lo > 0) from_below |= scratch[lo - 1] >> (64 - offset);
+    }
+    if (hi < nw) {
+      from_above = scratch[hi] >> offset;
+      if (offset && hi + 1 < nw) from_above |= scratch[hi + 1] << (64 - offset);
+    }
+    bits[i] |= from_below | from_above;
+  }
+}
+
+// The first bit at or after from that is set (clear), or nw * 64.
+int next_bit(const uint64_t *bits, int nw, int from, bool set) {
+  int i = from / 64;
+  if (i >= nw) return nw * 64;
+  uint64_t word = (set ? bits[i] : ~bits[i]) & (~uint64_t{0} << (from % 64));
+  while (!word) {
+    if (++i == nw) return nw * 64;
+    word = set ? bits[i] : ~bits[i];
+  }
+  return i * 64 + __builtin_ctzll(word);
+}
+
+}  // namespace
+
 void CameraMotion::find_components(int merge_blocks, bool single_region) {
   const int bx = blocks_x_, by = blocks_y_;
   // Growing the moving blocks by merge_blocks joins the parts of one mover
-  // (an arm and a torso) and leaves a margin around each.
-  grown_.resize(active_.size());
-  grown_rows_.resize(active_.size());
-  grown_span_.resize(by);
+  // (an arm and a torso) and leaves a margin around each.  The grid is
+  // grown as bits, 64 blocks to a word; rows without a moving block within
+  // merge_blocks are skipped.
   const int m = merge_blocks;
-  // Shifted ORs over the rows' spans, so that the loops vectorise and
-  // still columns cost nothing; outside its span a row is zero.
+  const int nw = (bx + 63) / 64;
+  const uint64_t last_word_mask =
+      bx % 64 ? (uint64_t{1} << (bx % 64)) - 1 : ~uint64_t{0};
+  row_bits_.resize(static_cast<size_t>(by) * nw);
+  grown_bits_.resize(nw);
+  shift_scratch_.resize(nw);
   for (int y = 0; y < by; y++) {
     const Span span = row_span_[y];
     if (span.empty()) continue;
     const uint8_t *a = active_.data() + static_cast<size_t>(y) * bx;
-    uint8_t *g = grown_rows_.data() + static_cast<size_t>(y) * bx;
-    const int lo = std::max(0, span.x0 - m), hi = std::min(bx, span.x1 + m);
-    std::memcpy(g + lo, a + lo, hi - lo);
-    for (int k = 1; k <= m; k++) {
-      for (int x = lo; x < std::min(hi, bx - k); x++) g[x] |= a[x + k];
-      for (int x = std::max(lo, k); x < hi; x++) g[x] |= a[x - k];
+    uint64_t *bits = row_bits_.data() + static_cast<size_t>(y) * nw;
+    std::fill(bits, bits + nw, 0);
+    int x = span.x0 & ~7;
+    for (; x < span.x1 && x + 8 <= bx; x += 8) {
+      uint64_t eight;
+      std::memcpy(&eight, a + x, 8);
+      // Eight 0/1 bytes into eight bits, byte i to bit i.
+      bits[x / 64] |= ((eight * 0x0102040810204080ULL) >> 56) << (x % 64);
     }
-  }
-  for (int y = 0; y < by; y++) {
-    uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
-    const int k0 = std::max(0, y - m), k1 = std::min(by - 1, y + m);
-    Span grown{bx, 0};
-    for (int k = k0; k <= k1; k++) {
-      const Span span = row_span_[k];
-      if (span.empty()) continue;
-      grown.x0 = std::min(grown.x0, std::max(0, span.x0 - m));
-      grown.x1 = std::max(grown.x1, std::min(bx, span.x1 + m));
+    for (; x < span.x1; x++)
+      bits[x / 64] |= static_cast<uint64_t>(a[x] != 0) << (x % 64);
+    // Dilation by m as dilations by growing steps: radius r and step
+    // s <= r + 1 give radius r + s with no gap.
+    for (int r = 0; r < m;) {
+      const int step = std::min(r + 1, m - r);
+      shift_or(bits, nw, step, shift_scratch_.data());
+      r += step;
     }
-    grown_span_[y] = grown.empty() ? Span{0, 0} : grown;
-    if (grown.empty()) continue;
-    std::memset(g + grown.x0, 0, grown.x1 - grown.x0);
-    for (int k = k0; k <= k1; k++) {
-      const Span span = row_span_[k];
-      if (span.empty()) continue;
-      const uint8_t *h = grown_rows_.data() + static_cast<size_t>(k) * bx;
-      const int lo = std::max(0, span.x0 - m), hi = std::min(bx, span.x1 + m);
-      for (int x = lo; x < hi; x++) g[x] |= h[x];
-    }
+    bits[nw - 1] &= last_word_mask;
   }
 
   // Runs of grown blocks, joined with the overlapping runs of the row above.
@@ -394,29 +424,24 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
     return i;
   };
   size_t above_begin = 0, above_end = 0;
+  std::vector<uint64_t> &g = grown_bits_;
   for (int y = 0; y < by; y++) {
-    const uint8_t *g = grown_.data() + static_cast<size_t>(y) * bx;
     const size_t row_begin = runs_.size();
-    // Rows with nothing grown are skipped whole.
-    int x = grown_span_[y].x0;
-    const int end = grown_span_[y].x1;
-    while (x < end) {
-      // Mostly still: skip eight blocks at a time.
-      uint64_t eight;
-      if (x + 8 <= end && (std::memcpy(&eight, g + x, 8), eight == 0)) {
-        x += 8;
-        continue;
-      }
-      if (!g[x]) {
-        x++;
-        continue;
-      }
+    // Rows with no moving block within m rows are skipped whole.
+    bool any = false;
+    for (int k = std::max(0, y - m); k <= std::min(by - 1, y + m); k++) {
+      if (row_span_[k].empty()) continue;
+      const uint64_t *h = row_bits_.data() + static_cast<size_t>(k) * nw;
+      if (!any)
+        std::copy(h, h + nw, g.begin());
+      else
+        for (int i = 0; i < nw; i++) g[i] |= h[i];
+      any = true;
+    }
+    int x = any ? next_bit(g.data(), nw, 0, true) : bx;
+    while (x < bx) {
       const int start = x;
-      // Through moving stretches eight blocks at a time too.
-      while (x + 8 <= end &&
-             (std::memcpy(&eight, g + x, 8), eight == 0x0101010101010101ULL))
-        x += 8;
-      while (x < end && g[x]) x++;
+      x = std::min(bx, next_bit(g.data(), nw, start, false));
       const int index = static_cast<int>(runs_.size());
       runs_.push_back({y, start, x, index});
       // Both rows' runs are in order: the ones above that end before this
@@ -427,6 +452,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
         const int a = root(index), b = root(static_cast<int>(j));
         if (a != b) runs_[std::max(a, b)].parent = std::min(a, b);
       }
+      x = x < bx ? next_bit(g.data(), nw, x, true) : bx;
     }
     above_begin = row_begin;
     above_end = runs_.size();

@@ -140,9 +140,11 @@ class CameraMotion {
     bool empty() const { return x0 >= x1; }
   };
   std::vector<Span> row_span_;  // of the moving blocks, per block row
-  std::vector<uint8_t> grown_;
-  std::vector<Span> grown_span_;
-  std::vector<uint8_t> grown_rows_;  // grown along rows only
+  // The moving blocks as bits, grown along rows; one row grown along
+  // columns too; scratch for the growing.
+  std::vector<uint64_t> row_bits_;
+  std::vector<uint64_t> grown_bits_;
+  std::vector<uint64_t> shift_scratch_;
   struct Run {
     int y, x0, x1;  // [x0, x1) in blocks
     int parent;
