@@ -145,6 +145,9 @@ typedef struct
   /* Box of the motion in sub-pixel coordinates: pixel column i spans
    * [i, i + 1), so a region covering columns 10..20 has x0 = 10, x1 = 21. */
   double x0, y0, x1, y1;
+  /* Counted for regions under 96 px either way and whenever masks are
+   * asked for; for larger ones counted along the edges and estimated inside
+   * (docs/core.md). */
   uint32_t moving_pixels;
   /* Booleans: the extremity lies within border_margin px of that edge. */
   int left_at_border;
