@@ -9,7 +9,7 @@
 // A fourth line times the core on the first pair repeated (nothing moving),
 // the least it costs.  --only-core times nothing else, for a profiler.
 //
-//   bench-core [--reps N] [--pairs N] [--only-core]
+//   bench-core [--reps N] [--pairs N] [--only-core] [--size WxH]
 
 #include <algorithm>
 #include <chrono>
@@ -181,6 +181,7 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
 int main(int argc, char **argv) {
   int reps = 9, pairs = 100;
   bool only_core = false;
+  int only_width = 0, only_height = 0;
   for (int i = 1; i < argc; i++) {
     if (!std::strcmp(argv[i], "--only-core")) {
       only_core = true;
@@ -188,10 +189,20 @@ int main(int argc, char **argv) {
       reps = std::max(1, std::atoi(argv[++i]));
     } else if (i + 1 < argc && !std::strcmp(argv[i], "--pairs")) {
       pairs = std::max(1, std::atoi(argv[++i]));
+    } else if (i + 1 < argc && !std::strcmp(argv[i], "--size")) {
+      if (std::sscanf(argv[++i], "%dx%d", &only_width, &only_height) != 2 ||
+          only_width < 64 || only_height < 64) {
+        std::fprintf(stderr, "bench-core: --size takes WxH, at least 64x64\n");
+        return 2;
+      }
     }
   }
   cv::setNumThreads(1);
   std::printf("bench-core: one thread; OpenCV %s\n", CV_VERSION);
+  if (only_width) {
+    run_size(only_width, only_height, reps, pairs, only_core);
+    return 0;
+  }
   run_size(640, 480, reps, pairs, only_core);
   run_size(1920, 1080, reps, std::max(1, pairs / 4), only_core);
   return 0;
