@@ -3,16 +3,20 @@
 // Annotation drawing over OpenCV's imgproc primitives, plane by plane: each
 // plane is wrapped (no copy) as a Mat with as many channels as bytes per
 // sample, and every primitive is drawn once per plane with the plane's
-// subsampling and the colour's value for each byte.
+// subsampling and the colour's value for each byte.  Text is blended from
+// glyphs drawn once per size.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <exception>
-
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 #include "reldisp-canvas.h"
 
@@ -82,8 +86,7 @@ int plane_thickness(int thickness, const ReldispCanvasPlane &plane) {
 
 template <typename Draw>
 void for_each_plane(const ReldispCanvas *canvas, Draw &&draw) {
-  if (!canvas || reldisp_canvas_validate(canvas, nullptr) != RELDISP_OK)
-    return;
+  if (!canvas || reldisp_canvas_validate(canvas, nullptr) != RELDISP_OK) return;
   // Drawing never throws for a validated canvas; this keeps a surprise from
   // crossing into C.
   try {
@@ -93,6 +96,111 @@ void for_each_plane(const ReldispCanvas *canvas, Draw &&draw) {
       draw(mat, plane);
     }
   } catch (const std::exception &) {
+  }
+}
+
+// Text is drawn from glyphs rendered once per font size and thread: the
+// anti-aliased strokes of a label, drawn afresh on every plane of every
+// frame, cost more than the rest of the annotation and the analysis of a
+// frame together.
+struct GlyphFont {
+  static constexpr int kFirst = 32, kLast = 126;
+  struct Glyph {
+    bool ready = false;
+    int advance = 0;             // px to the next glyph's origin
+    std::vector<uint8_t> alpha;  // coverage, box_width x box_height
+    int box_width = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // where the coverage is not 0
+  };
+  double scale = 0.0;
+  int thickness = 0;
+  int margin = 0;       // around each glyph for its strokes' width
+  int text_height = 0;  // as cv::getTextSize gives them
+  int baseline = 0;
+  int box_height = 0;
+  std::array<Glyph, kLast - kFirst + 1> glyphs;
+
+  GlyphFont(double s, int t) : scale(s), thickness(t) {
+    margin = thickness + 2;
+    cv::getTextSize("A", kFont, scale, thickness, &baseline);
+    text_height = cv::getTextSize("A", kFont, scale, thickness, nullptr).height;
+    box_height = text_height + baseline + 2 * margin;
+  }
+
+  static int index(char c) {
+    const int u = static_cast<unsigned char>(c);
+    return (u < kFirst || u > kLast ? '?' : u) - kFirst;
+  }
+
+  const Glyph &glyph(char c) {
+    Glyph &g = glyphs[index(c)];
+    if (g.ready) return g;
+    const std::string one(1, static_cast<char>(index(c) + kFirst));
+    g.advance = cv::getTextSize(one, kFont, scale, thickness, nullptr).width -
+                thickness;
+    g.box_width = std::max(1, g.advance) + 2 * margin;
+    g.alpha.assign(static_cast<size_t>(g.box_width) * box_height, 0);
+    cv::Mat mask(box_height, g.box_width, CV_8UC1, g.alpha.data());
+    cv::putText(mask, one, cv::Point(margin, margin + text_height), kFont,
+                scale, cv::Scalar(255), thickness, cv::LINE_AA);
+    const cv::Rect covered = cv::boundingRect(mask);
+    g.x0 = covered.x;
+    g.y0 = covered.y;
+    g.x1 = covered.x + covered.width;
+    g.y1 = covered.y + covered.height;
+    g.ready = true;
+    return g;
+  }
+
+  int width(const char *text) {
+    int w = 0;
+    for (const char *c = text; *c; c++) w += glyph(*c).advance;
+    return w + thickness;
+  }
+};
+
+GlyphFont &font_for(double scale, int thickness) {
+  // A few sizes per thread: one per output size in practice.
+  thread_local std::vector<std::unique_ptr<GlyphFont>> fonts;
+  for (auto &f : fonts)
+    if (f->scale == scale && f->thickness == thickness) return *f;
+  if (fonts.size() >= 4) fonts.erase(fonts.begin());
+  fonts.push_back(std::make_unique<GlyphFont>(scale, thickness));
+  return *fonts.back();
+}
+
+// Blends a glyph's coverage into a plane in the given colour, the glyph's
+// box at frame coordinates (x, y); a subsampled plane takes the coverage at
+// the frame pixels it samples.
+void blend_glyph(cv::Mat &mat, const ReldispCanvasPlane &plane,
+                 const GlyphFont::Glyph &g, int x, int y,
+                 const cv::Scalar &colour) {
+  const int sx = plane.shift_x, sy = plane.shift_y, n = plane.sample_size;
+  int c[4];
+  for (int i = 0; i < n; i++) c[i] = static_cast<int>(colour[i]);
+  // The first covered glyph pixel on a sampled frame row (column).
+  auto first_sampled = [](int from, int origin, int shift) {
+    int f = std::max(from, -origin);
+    const int step = 1 << shift;
+    return f + ((step - ((origin + f) & (step - 1))) & (step - 1));
+  };
+  const int gy0 = first_sampled(g.y0, y, sy);
+  const int gx0 = first_sampled(g.x0, x, sx);
+  const int gy1 = std::min(g.y1, (mat.rows << sy) - y);
+  const int gx1 = std::min(g.x1, (mat.cols << sx) - x);
+  for (int gy = gy0; gy < gy1; gy += 1 << sy) {
+    const uint8_t *a = g.alpha.data() + static_cast<size_t>(gy) * g.box_width;
+    uint8_t *row = mat.ptr<uint8_t>((y + gy) >> sy);
+    for (int gx = gx0; gx < gx1; gx += 1 << sx) {
+      const int coverage = a[gx];
+      if (!coverage) continue;
+      uint8_t *sample = row + static_cast<ptrdiff_t>((x + gx) >> sx) * n;
+      for (int i = 0; i < n; i++) {
+        const int change = (c[i] - sample[i]) * coverage;
+        sample[i] = static_cast<uint8_t>(
+            sample[i] + (change + (change >= 0 ? 127 : -127)) / 255);
+      }
+    }
   }
 }
 
@@ -140,8 +248,8 @@ void reldisp_canvas_line(const ReldispCanvas *canvas, double x0, double y0,
   });
 }
 
-void reldisp_canvas_rectangle(const ReldispCanvas *canvas, double x0,
-                              double y0, double x1, double y1, uint32_t rgb,
+void reldisp_canvas_rectangle(const ReldispCanvas *canvas, double x0, double y0,
+                              double x1, double y1, uint32_t rgb,
                               int thickness) {
   for_each_plane(canvas, [&](cv::Mat &mat, const ReldispCanvasPlane &plane) {
     cv::rectangle(mat, fixed_point(x0, y0, plane), fixed_point(x1, y1, plane),
@@ -157,9 +265,8 @@ void reldisp_canvas_fill(const ReldispCanvas *canvas, int x, int y, int width,
     const int px0 = x >> plane.shift_x, py0 = y >> plane.shift_y;
     const int px1 = -((-(x + width)) >> plane.shift_x);
     const int py1 = -((-(y + height)) >> plane.shift_y);
-    const cv::Rect area =
-        cv::Rect(px0, py0, px1 - px0, py1 - py0) & cv::Rect(0, 0, mat.cols,
-                                                            mat.rows);
+    const cv::Rect area = cv::Rect(px0, py0, px1 - px0, py1 - py0) &
+                          cv::Rect(0, 0, mat.cols, mat.rows);
     if (area.area() > 0) mat(area).setTo(colour_for(plane, rgb));
   });
 }
@@ -168,20 +275,27 @@ void reldisp_canvas_label(const ReldispCanvas *canvas, int x, int y,
                           const char *text, double scale, uint32_t rgb,
                           uint32_t backing_rgb) {
   if (!canvas || !text || !*text || !(scale > 0.0)) return;
+  if (reldisp_canvas_validate(canvas, nullptr) != RELDISP_OK) return;
   const int thickness = std::max(1, static_cast<int>(std::lround(scale * 2)));
-  int baseline = 0;
-  const cv::Size size =
-      cv::getTextSize(text, kFont, scale, thickness, &baseline);
-  const int pad = std::max(2, static_cast<int>(std::lround(scale * 4)));
-  reldisp_canvas_fill(canvas, x, y, size.width + 2 * pad,
-                      size.height + baseline + 2 * pad, backing_rgb);
-  for_each_plane(canvas, [&](cv::Mat &mat, const ReldispCanvasPlane &plane) {
-    const int sx = plane.shift_x, sy = plane.shift_y;
-    const cv::Point origin((x + pad) >> sx, (y + pad + size.height) >> sy);
-    cv::putText(mat, text, origin, kFont, scale / (1 << std::max(sx, sy)),
-                colour_for(plane, rgb), plane_thickness(thickness, plane),
-                cv::LINE_AA);
-  });
+  try {
+    GlyphFont &font = font_for(scale, thickness);
+    const int pad = std::max(2, static_cast<int>(std::lround(scale * 4)));
+    reldisp_canvas_fill(canvas, x, y, font.width(text) + 2 * pad,
+                        font.text_height + font.baseline + 2 * pad,
+                        backing_rgb);
+    for_each_plane(canvas, [&](cv::Mat &mat, const ReldispCanvasPlane &plane) {
+      const cv::Scalar colour = colour_for(plane, rgb);
+      int pen = x + pad;
+      for (const char *c = text; *c; c++) {
+        const GlyphFont::Glyph &g = font.glyph(*c);
+        blend_glyph(mat, plane, g, pen - font.margin, y + pad - font.margin,
+                    colour);
+        pen += g.advance;
+      }
+    });
+  } catch (const std::exception &) {
+    // Out of memory for a glyph: the label is left out, nothing else.
+  }
 }
 
 void reldisp_canvas_put_grey(const ReldispCanvas *canvas, int x, int y,
