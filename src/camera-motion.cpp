@@ -295,37 +295,38 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   row_span_.resize(blocks_y_);
   const int full_blocks = w / kBlockSize;
   const int last_columns = w - full_blocks * kBlockSize;
+  const int nw = (blocks_x_ + 63) / 64;
+  row_bits_.resize(static_cast<size_t>(blocks_y_) * nw);
   for (int by = 0; by < blocks_y_; by++) {
     const int y = by * kBlockSize;
     const int rows = std::min(kBlockSize, h - y);
     const size_t row = static_cast<size_t>(y) * w;
     uint8_t *active = active_.data() + static_cast<size_t>(by) * blocks_x_;
+    uint64_t *bits = row_bits_.data() + static_cast<size_t>(by) * nw;
     const uint32_t *sums = block_sums_.data();
     kernels::difference_copy_and_block_sums(
         frame.data + static_cast<ptrdiff_t>(y) * frame.stride, frame.stride,
         reference_.data() + row, next_reference_.data() + row, w, rows, gain_q8,
         static_cast<uint32_t>(block_threshold * rows * kBlockSize),
-        block_sums_.data(), active, w);
-    if (last_columns)
+        block_sums_.data(), active, bits, w);
+    if (last_columns) {
       active[full_blocks] =
           sums[full_blocks] >
           static_cast<uint32_t>(block_threshold * rows * last_columns);
+      bits[full_blocks / 64] |= static_cast<uint64_t>(active[full_blocks])
+                                << (full_blocks % 64);
+    }
     // The row's moving blocks lie in [first, last]: the later passes over
     // the grid look only there.
     Span &span = row_span_[by];
     span = {0, 0};
-    int first = 0, last = blocks_x_ - 1;
-    uint64_t eight;
-    while (first + 8 <= blocks_x_ &&
-           (std::memcpy(&eight, active + first, 8), eight == 0))
-      first += 8;
-    while (first < blocks_x_ && !active[first]) first++;
-    if (first == blocks_x_) continue;
-    while (last - 8 >= first &&
-           (std::memcpy(&eight, active + last - 7, 8), eight == 0))
-      last -= 8;
-    while (!active[last]) last--;
-    span = {first, last + 1};
+    int first = 0;
+    while (first < nw && !bits[first]) first++;
+    if (first == nw) continue;
+    int last = nw - 1;
+    while (!bits[last]) last--;
+    span = {first * 64 + __builtin_ctzll(bits[first]),
+            last * 64 + 64 - __builtin_clzll(bits[last])};
   }
 }
 
@@ -386,24 +387,14 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   const int nw = (bx + 63) / 64;
   const uint64_t last_word_mask =
       bx % 64 ? (uint64_t{1} << (bx % 64)) - 1 : ~uint64_t{0};
-  row_bits_.resize(static_cast<size_t>(by) * nw);
   grown_bits_.resize(nw);
   shift_scratch_.resize(nw);
+  // The coarse pass left the moving blocks in row_bits_: they are grown in
+  // place.
   for (int y = 0; y < by; y++) {
     const Span span = row_span_[y];
     if (span.empty()) continue;
-    const uint8_t *a = active_.data() + static_cast<size_t>(y) * bx;
     uint64_t *bits = row_bits_.data() + static_cast<size_t>(y) * nw;
-    std::fill(bits, bits + nw, 0);
-    int x = span.x0 & ~7;
-    for (; x < span.x1 && x + 8 <= bx; x += 8) {
-      uint64_t eight;
-      std::memcpy(&eight, a + x, 8);
-      // Eight 0/1 bytes into eight bits, byte i to bit i.
-      bits[x / 64] |= ((eight * 0x0102040810204080ULL) >> 56) << (x % 64);
-    }
-    for (; x < span.x1; x++)
-      bits[x / 64] |= static_cast<uint64_t>(a[x] != 0) << (x % 64);
     // Dilation by m as dilations by growing steps: radius r and step
     // s <= r + 1 give radius r + s with no gap.
     for (int r = 0; r < m;) {

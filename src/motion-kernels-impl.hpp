@@ -33,13 +33,13 @@ inline uint8_t compensated_difference(uint8_t a, uint8_t reference,
 
 }  // namespace
 
-void difference_copy_and_block_sums(const uint8_t *__restrict cur,
-                                    ptrdiff_t cur_stride,
-                                    const uint8_t *__restrict ref,
-                                    uint8_t *__restrict copy, ptrdiff_t stride,
-                                    int rows, uint16_t gain_q8, uint32_t limit,
-                                    uint32_t *__restrict sums,
-                                    uint8_t *__restrict active, int width) {
+void difference_copy_and_block_sums(
+    const uint8_t *__restrict cur, ptrdiff_t cur_stride,
+    const uint8_t *__restrict ref, uint8_t *__restrict copy, ptrdiff_t stride,
+    int rows, uint16_t gain_q8, uint32_t limit, uint32_t *__restrict sums,
+    uint8_t *__restrict active, uint64_t *__restrict bits, int width) {
+  const int blocks = (width + 3) / 4;
+  for (int i = 0; i < (blocks + 63) / 64; i++) bits[i] = 0;
   int x = 0;
 #if defined(__AVX2__)
   if (gain_q8 == 256) {
@@ -76,8 +76,11 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
       _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + x / 4), quads);
       // Eight blocks' flags: 32-bit masks narrowed to bytes, four in each
       // 128-bit lane.
-      const __m256i moving = _mm256_and_si256(_mm256_cmpgt_epi32(quads, limits),
-                                              _mm256_set1_epi32(1));
+      const __m256i above = _mm256_cmpgt_epi32(quads, limits);
+      const auto eight = static_cast<uint64_t>(static_cast<unsigned>(
+          _mm256_movemask_ps(_mm256_castsi256_ps(above))));
+      bits[x / 256] |= eight << ((x / 4) % 64);
+      const __m256i moving = _mm256_and_si256(above, _mm256_set1_epi32(1));
       const __m256i zero = _mm256_setzero_si256();
       const __m256i bytes =
           _mm256_packs_epi16(_mm256_packs_epi32(moving, zero), zero);
@@ -108,7 +111,10 @@ void difference_copy_and_block_sums(const uint8_t *__restrict cur,
       }
     }
   }
-  for (int b = x / 4; b < width / 4; b++) active[b] = sums[b] > limit;
+  for (int b = x / 4; b < width / 4; b++) {
+    active[b] = sums[b] > limit;
+    bits[b / 64] |= static_cast<uint64_t>(active[b]) << (b % 64);
+  }
 }
 
 void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,
