@@ -292,7 +292,7 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
   block_sums_.resize(blocks_x_);
   active_.resize(static_cast<size_t>(blocks_x_) * blocks_y_);
-  row_span_.resize(blocks_y_);
+  row_moves_.resize(blocks_y_);
   const int full_blocks = w / kBlockSize;
   const int last_columns = w - full_blocks * kBlockSize;
   const int nw = (blocks_x_ + 63) / 64;
@@ -316,17 +316,10 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
       bits[full_blocks / 64] |= static_cast<uint64_t>(active[full_blocks])
                                 << (full_blocks % 64);
     }
-    // The row's moving blocks lie in [first, last]: the later passes over
-    // the grid look only there.
-    Span &span = row_span_[by];
-    span = {0, 0};
-    int first = 0;
-    while (first < nw && !bits[first]) first++;
-    if (first == nw) continue;
-    int last = nw - 1;
-    while (!bits[last]) last--;
-    span = {first * 64 + __builtin_ctzll(bits[first]),
-            last * 64 + 64 - __builtin_clzll(bits[last])};
+    // The later passes over the grid skip rows with no moving block.
+    uint64_t any = 0;
+    for (int i = 0; i < nw; i++) any |= bits[i];
+    row_moves_[by] = any != 0;
   }
 }
 
@@ -392,8 +385,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   // The coarse pass left the moving blocks in row_bits_: they are grown in
   // place.
   for (int y = 0; y < by; y++) {
-    const Span span = row_span_[y];
-    if (span.empty()) continue;
+    if (!row_moves_[y]) continue;
     uint64_t *bits = row_bits_.data() + static_cast<size_t>(y) * nw;
     // Dilation by m as dilations by growing steps: radius r and step
     // s <= r + 1 give radius r + s with no gap.
@@ -421,7 +413,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
     // Rows with no moving block within m rows are skipped whole.
     bool any = false;
     for (int k = std::max(0, y - m); k <= std::min(by - 1, y + m); k++) {
-      if (row_span_[k].empty()) continue;
+      if (!row_moves_[k]) continue;
       const uint64_t *h = row_bits_.data() + static_cast<size_t>(k) * nw;
       if (!any)
         std::copy(h, h + nw, g.begin());

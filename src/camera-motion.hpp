@@ -134,12 +134,7 @@ class CameraMotion {
   int blocks_y_ = 0;
   std::vector<uint32_t> block_sums_;
   std::vector<uint8_t> active_;
-  // Blocks [x0, x1) of a row of blocks, outside which it has none set.
-  struct Span {
-    int x0, x1;
-    bool empty() const { return x0 >= x1; }
-  };
-  std::vector<Span> row_span_;  // of the moving blocks, per block row
+  std::vector<uint8_t> row_moves_;  // per block row: any block moves
   // The moving blocks as bits, grown along rows; one row grown along
   // columns too; scratch for the growing.
   std::vector<uint64_t> row_bits_;

@@ -122,8 +122,8 @@ struct GlyphFont {
 
   GlyphFont(double s, int t) : scale(s), thickness(t) {
     margin = thickness + 2;
-    cv::getTextSize("A", kFont, scale, thickness, &baseline);
-    text_height = cv::getTextSize("A", kFont, scale, thickness, nullptr).height;
+    text_height =
+        cv::getTextSize("A", kFont, scale, thickness, &baseline).height;
     box_height = text_height + baseline + 2 * margin;
   }
 
