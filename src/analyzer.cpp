@@ -41,6 +41,7 @@ struct _ReldispAnalyzer {
   std::vector<double> nearest_disparities;
   int nearest_width = 0;
   std::vector<CalibrationPoint> calibration_points;
+  ReldispFrameKeeping keeping = RELDISP_FRAMES_COPIED;
   std::string last_error;
 };
 
@@ -337,13 +338,14 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
       have_references &&
       (a->cameras[0].width() != width || a->cameras[0].height() != height);
 
+  const bool borrow = a->keeping == RELDISP_FRAMES_KEPT_BY_CALLER;
   if (!have_references || size_changed || time_broken) {
     result->state = size_changed  ? RELDISP_FRAME_RESET_SIZE
                     : time_broken ? RELDISP_FRAME_RESET_TIME
                                   : RELDISP_FRAME_FIRST;
     for (int c = 0; c < 2; c++) {
       a->cameras[c].reset();
-      a->cameras[c].store_reference(*frames[c]);
+      a->cameras[c].store_reference(*frames[c], borrow);
       clear_mask(masks[c], mask_strides[c], width, height);
     }
   } else {
@@ -351,7 +353,7 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     const reldisp::MotionSettings settings = motion_settings(a->params);
     for (int c = 0; c < 2; c++) {
       // Analysing also makes the frame the camera's next reference.
-      a->cameras[c].analyse(*frames[c], settings, result->cameras[c],
+      a->cameras[c].analyse(*frames[c], settings, borrow, result->cameras[c],
                             a->regions[c], masks[c], mask_strides[c]);
     }
     find_objects(a, width, timestamp, result);
@@ -451,6 +453,31 @@ ReldispStatus guarded(ReldispAnalyzer *a, F &&body) {
   } catch (...) {
     return fail(a, RELDISP_ERROR_INTERNAL, "unknown exception");
   }
+}
+
+// With frames kept by the caller, a camera's reference may only be the
+// last frame given for it.  Where a frame given now did not become the
+// reference (a stale stereo frame, an error), the one the caller may now
+// let go of is copied; failing that, the motion state is forgotten.
+ReldispStatus keep_replaced_frames(ReldispAnalyzer *a, const ReldispPlane *left,
+                                   const ReldispPlane *right,
+                                   ReldispStatus status) {
+  const ReldispPlane *frames[2] = {left, right};
+  for (int c = 0; c < 2; c++) {
+    if (!frames[c] || !a->cameras[c].borrows_other_than(frames[c]->data))
+      continue;
+    try {
+      a->cameras[c].own_reference();
+    } catch (const std::bad_alloc &) {
+      a->cameras[0].reset();
+      a->cameras[1].reset();
+      if (status == RELDISP_OK)
+        status = fail(a, RELDISP_ERROR_NO_MEMORY,
+                      "out of memory copying a previous frame; the motion "
+                      "state was reset");
+    }
+  }
+  return status;
 }
 
 }  // namespace
@@ -554,12 +581,39 @@ ReldispStatus reldisp_analyzer_process_with_masks(
     int left_mask_stride, uint8_t *right_mask, int right_mask_stride,
     ReldispResult *result) {
   if (!analyzer) return RELDISP_ERROR_INVALID_ARGUMENT;
+  ReldispStatus status;
   if (!result)
-    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
+    status = fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
+  else
+    status = guarded(analyzer, [&] {
+      return process(analyzer, left, right, timestamp_ns, left_mask,
+                     left_mask_stride, right_mask, right_mask_stride, result);
+    });
+  return keep_replaced_frames(analyzer, left, right, status);
+}
+
+ReldispStatus reldisp_analyzer_set_frame_keeping(ReldispAnalyzer *analyzer,
+                                                 ReldispFrameKeeping keeping) {
+  if (!analyzer) return RELDISP_ERROR_INVALID_ARGUMENT;
+  if (keeping != RELDISP_FRAMES_COPIED &&
+      keeping != RELDISP_FRAMES_KEPT_BY_CALLER)
+    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT,
+                "unknown frame keeping " + std::to_string(keeping));
+  analyzer->last_error.clear();
+  if (keeping == analyzer->keeping) return RELDISP_OK;
+  analyzer->keeping = keeping;
+  if (keeping == RELDISP_FRAMES_KEPT_BY_CALLER) return RELDISP_OK;
+  // From now on the caller may let its frames go.
   return guarded(analyzer, [&] {
-    return process(analyzer, left, right, timestamp_ns, left_mask,
-                   left_mask_stride, right_mask, right_mask_stride, result);
+    for (reldisp::CameraMotion &camera : analyzer->cameras)
+      camera.own_reference();
+    return RELDISP_OK;
   });
+}
+
+ReldispFrameKeeping reldisp_analyzer_get_frame_keeping(
+    const ReldispAnalyzer *analyzer) {
+  return analyzer ? analyzer->keeping : RELDISP_FRAMES_COPIED;
 }
 
 ReldispStatus reldisp_analyzer_process(ReldispAnalyzer *analyzer,

@@ -119,22 +119,40 @@ bool profile_extremities(const int32_t *count, const float *mass, int n,
 
 void CameraMotion::reset() {
   have_reference_ = false;
+  reference_borrowed_ = false;
+  reference_data_ = nullptr;
   width_ = 0;
   height_ = 0;
 }
 
-void CameraMotion::store_reference(const ReldispPlane &frame) {
+void CameraMotion::store_reference(const ReldispPlane &frame, bool borrow) {
+  width_ = frame.width;
+  height_ = frame.height;
+  have_reference_ = true;
+  reference_borrowed_ = borrow;
+  if (borrow) {
+    reference_data_ = frame.data;
+    reference_stride_ = frame.stride;
+    return;
+  }
   const size_t size = static_cast<size_t>(frame.width) * frame.height;
-  if (reference_.size() != size) reference_.resize(size);
-  if (next_reference_.size() != size) next_reference_.resize(size);
+  have_reference_ = false;  // until the copy below is made
+  reference_.resize(size);
   for (int y = 0; y < frame.height; y++) {
     std::memcpy(reference_.data() + static_cast<size_t>(y) * frame.width,
                 frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
                 frame.width);
   }
-  width_ = frame.width;
-  height_ = frame.height;
+  reference_data_ = reference_.data();
+  reference_stride_ = frame.width;
   have_reference_ = true;
+}
+
+void CameraMotion::own_reference() {
+  if (!have_reference_ || !reference_borrowed_) return;
+  const ReldispPlane borrowed{reference_data_, width_, height_,
+                              static_cast<int>(reference_stride_)};
+  store_reference(borrowed, false);
 }
 
 namespace {
@@ -227,7 +245,7 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
   uint32_t bright = 0, sampled = 0;
   for (int y = 0; y < height_; y += 2 * step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
-    const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
+    const uint8_t *b = reference_data_ + y * reference_stride_;
     for (int x = 0; x < width_; x++) {
       sampled++;
       if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
@@ -256,7 +274,7 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
   uint32_t samples = 0;
   for (int y = 0; y < height_; y += step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
-    const uint8_t *b = reference_.data() + static_cast<size_t>(y) * width_;
+    const uint8_t *b = reference_data_ + y * reference_stride_;
     if (e.gain_q8 == 256) {
       for (int x = 0; x < width_; x++) signed_levels[a[x] - b[x] + 255]++;
     } else {
@@ -286,8 +304,9 @@ double CameraMotion::automatic_threshold(double noise_sigma,
 }
 
 void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
-                               double block_threshold) {
+                               double block_threshold, bool copy) {
   const int w = width_, h = height_;
+  if (copy) next_reference_.resize(static_cast<size_t>(w) * h);
   blocks_x_ = (w + kBlockSize - 1) / kBlockSize;
   blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
   block_sums_.resize(blocks_x_);
@@ -300,13 +319,14 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   for (int by = 0; by < blocks_y_; by++) {
     const int y = by * kBlockSize;
     const int rows = std::min(kBlockSize, h - y);
-    const size_t row = static_cast<size_t>(y) * w;
     uint8_t *active = active_.data() + static_cast<size_t>(by) * blocks_x_;
     uint64_t *bits = row_bits_.data() + static_cast<size_t>(by) * nw;
     const uint32_t *sums = block_sums_.data();
-    kernels::difference_copy_and_block_sums(
+    kernels::difference_and_block_sums(
         frame.data + static_cast<ptrdiff_t>(y) * frame.stride, frame.stride,
-        reference_.data() + row, next_reference_.data() + row, w, rows, gain_q8,
+        reference_data_ + y * reference_stride_, reference_stride_,
+        copy ? next_reference_.data() + static_cast<size_t>(y) * w : nullptr, w,
+        rows, gain_q8,
         static_cast<uint32_t>(block_threshold * rows * kBlockSize),
         block_sums_.data(), active, bits, w);
     if (last_columns) {
@@ -551,13 +571,13 @@ uint32_t CameraMotion::project_box(const ReldispPlane &frame,
     const int needed = std::min(y + r, h - 1);
     for (; next_row <= needed; next_row++) {
       const size_t slot = static_cast<size_t>(next_row % taps);
-      const size_t row = static_cast<size_t>(next_row) * w;
       uint8_t *padded = raw_ring_.data() + slot * padded_width;
       uint8_t *diff = padded + (diff_x0 - first_x);
       kernels::difference(
           frame.data + static_cast<ptrdiff_t>(next_row) * frame.stride +
               diff_x0,
-          reference_.data() + row + diff_x0, gain_q8, diff, diff_x1 - diff_x0);
+          reference_data_ + next_row * reference_stride_ + diff_x0, gain_q8,
+          diff, diff_x1 - diff_x0);
       // Outside the frame the filter sees the edge pixel repeated.
       for (int i = 0; i < diff_x0 - first_x; i++) padded[i] = diff[0];
       for (int i = diff_x1 - first_x; i < bw + 2 * r; i++)
@@ -647,8 +667,8 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   // region's; row sums are added, so they start from zero.
   const kernels::StripInput strip{frame.data,
                                   frame.stride,
-                                  reference_.data(),
-                                  width_,
+                                  reference_data_,
+                                  reference_stride_,
                                   width_,
                                   height_,
                                   gain_q8,
@@ -846,7 +866,7 @@ bool CameraMotion::measure_component(const ReldispPlane &frame,
 }
 
 void CameraMotion::analyse(const ReldispPlane &frame,
-                           const MotionSettings &settings,
+                           const MotionSettings &settings, bool borrow,
                            ReldispCameraMotion &out,
                            std::vector<ReldispRegion> &regions, uint8_t *mask,
                            int mask_stride) {
@@ -876,7 +896,7 @@ void CameraMotion::analyse(const ReldispPlane &frame,
           kHalfNormalDeviation * noise_sigma / kBlockSize;
   const double block_threshold =
       std::min(threshold, std::max(0.5 * threshold, block_noise));
-  coarse_pass(frame, noise.gain_q8, block_threshold);
+  coarse_pass(frame, noise.gain_q8, block_threshold, !borrow);
   const int merge_blocks =
       (settings.merge_distance + 2 * kBlockSize - 1) / (2 * kBlockSize);
   find_components(merge_blocks, settings.single_region);
@@ -947,7 +967,15 @@ void CameraMotion::analyse(const ReldispPlane &frame,
             [](const ReldispRegion &a, const ReldispRegion &b) {
               return a.x0 < b.x0;
             });
-  std::swap(reference_, next_reference_);
+  reference_borrowed_ = borrow;
+  if (borrow) {
+    reference_data_ = frame.data;
+    reference_stride_ = frame.stride;
+  } else {
+    std::swap(reference_, next_reference_);
+    reference_data_ = reference_.data();
+    reference_stride_ = w;
+  }
   have_reference_ = true;
 
   std::memset(&out, 0, sizeof(out));

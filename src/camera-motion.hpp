@@ -46,16 +46,29 @@ class CameraMotion {
   int width() const { return width_; }
   int height() const { return height_; }
 
-  // Throws std::bad_alloc; the frame was validated by the caller.
-  void store_reference(const ReldispPlane &frame);
+  // Throws std::bad_alloc; the frame was validated by the caller.  With
+  // borrow, the frame itself becomes the reference: the caller keeps it
+  // unchanged until the camera's next frame; else it is copied.
+  void store_reference(const ReldispPlane &frame, bool borrow);
 
   // Differences frame against the stored reference (same size), fills out
   // with the whole camera's motion (the union of the regions) and regions
-  // with each region, left to right, and makes frame the new reference.
-  // mask, when not null, receives 255 for moving pixels and 0 elsewhere.
+  // with each region, left to right, and makes frame the new reference
+  // (borrowed or copied, as above).  mask, when not null, receives 255 for
+  // moving pixels and 0 elsewhere.
   void analyse(const ReldispPlane &frame, const MotionSettings &settings,
-               ReldispCameraMotion &out, std::vector<ReldispRegion> &regions,
-               uint8_t *mask, int mask_stride);
+               bool borrow, ReldispCameraMotion &out,
+               std::vector<ReldispRegion> &regions, uint8_t *mask,
+               int mask_stride);
+
+  // Whether the reference is borrowed memory other than frame's (which
+  // the caller is then free to let go of).
+  bool borrows_other_than(const uint8_t *frame) const {
+    return have_reference_ && reference_borrowed_ && reference_data_ != frame;
+  }
+  // Copies a borrowed reference into the camera's own memory.  Throws
+  // std::bad_alloc.
+  void own_reference();
 
  private:
   struct NoiseEstimate {
@@ -85,8 +98,9 @@ class CameraMotion {
   void prepare_kernel(double sigma);
   NoiseEstimate estimate_noise(const ReldispPlane &frame) const;
   double automatic_threshold(double noise_sigma, double noise_factor) const;
+  // copy: the frame is copied into next_reference_ on the way.
   void coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
-                   double block_threshold);
+                   double block_threshold, bool copy);
   void find_components(int merge_blocks, bool single_region);
   // Filters, thresholds and projects columns [x0, x1) and rows [y0, y1) of
   // a component's box: column sums go to column_count/column_mass (indexed
@@ -115,8 +129,12 @@ class CameraMotion {
   bool have_reference_ = false;
   int width_ = 0;
   int height_ = 0;
-  // The previous frame, and the buffer the current one is copied into;
-  // swapped after each frame.
+  // The previous frame: the caller's (borrowed) or in reference_.  When
+  // frames are copied, the current one goes into next_reference_ and the
+  // two are swapped after each frame.
+  const uint8_t *reference_data_ = nullptr;
+  ptrdiff_t reference_stride_ = 0;
+  bool reference_borrowed_ = false;
   std::vector<uint8_t> reference_;
   std::vector<uint8_t> next_reference_;
 

@@ -33,88 +33,123 @@ inline uint8_t compensated_difference(uint8_t a, uint8_t reference,
 
 }  // namespace
 
-void difference_copy_and_block_sums(
-    const uint8_t *__restrict cur, ptrdiff_t cur_stride,
-    const uint8_t *__restrict ref, uint8_t *__restrict copy, ptrdiff_t stride,
-    int rows, uint16_t gain_q8, uint32_t limit, uint32_t *__restrict sums,
-    uint8_t *__restrict active, uint64_t *__restrict bits, int width) {
+namespace {
+
+#if defined(__AVX2__)
+// |c - r| over 32 pixels from 32 * j, byte pairs summed; c copied to o.
+template <bool kCopy>
+inline __m256i pair_sums(const uint8_t *c, const uint8_t *r, uint8_t *o, int j,
+                         __m256i ones8) {
+  const __m256i a =
+      _mm256_loadu_si256(reinterpret_cast<const __m256i *>(c + 32 * j));
+  const __m256i b =
+      _mm256_loadu_si256(reinterpret_cast<const __m256i *>(r + 32 * j));
+  if (kCopy) _mm256_storeu_si256(reinterpret_cast<__m256i *>(o + 32 * j), a);
+  const __m256i d =
+      _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
+  return _mm256_maddubs_epi16(d, ones8);
+}
+#endif
+
+// The coarse pass's body; kCopy says whether cur is copied into copy.
+template <bool kCopy>
+void block_sums_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
+                     const uint8_t *__restrict ref, ptrdiff_t ref_stride,
+                     uint8_t *__restrict copy, ptrdiff_t copy_stride, int rows,
+                     uint16_t gain_q8, uint32_t limit,
+                     uint32_t *__restrict sums, uint8_t *__restrict active,
+                     uint64_t *__restrict bits, int width) {
   const int blocks = (width + 3) / 4;
   for (int i = 0; i < (blocks + 63) / 64; i++) bits[i] = 0;
   int x = 0;
 #if defined(__AVX2__)
   if (gain_q8 == 256) {
-    // Per row, byte pairs summed into 16 bits (a block of four rows stays
-    // below 4 * 2 * 255); then pairs of pairs into 32 bits: lane i holds
+    // Byte pairs summed into 16 bits row by row (a block of four rows stays
+    // below 4 * 2 * 255), then pairs of pairs into 32 bits: lane i holds
     // block i, so no shuffle is needed, and the sums are written once.
+    // Whole rows in turn are two streams the hardware prefetcher follows;
+    // walking the four rows together was slower.  kChunk pixels at a time
+    // keep the pair sums in a small buffer.
+    constexpr int kChunk = 1024;
+    __m256i pairs[kChunk / 32];
     const __m256i ones8 = _mm256_set1_epi8(1);
     const __m256i ones16 = _mm256_set1_epi16(1);
     const __m256i limits = _mm256_set1_epi32(static_cast<int>(limit));
-    for (; x + 32 <= width; x += 32) {
-      __m256i pairs = _mm256_setzero_si256();
+    const int vector_width = width / 32 * 32;
+    for (int x0 = 0; x0 < vector_width; x0 += kChunk) {
+      const int n = std::min(kChunk, vector_width - x0) / 32;
       for (int k = 0; k < rows; k++) {
-        // Four rows at a time are four streams each way, more than the
-        // hardware prefetcher follows: the next row of blocks is asked for
-        // (the copy's for writing).
-        _mm_prefetch(
-            reinterpret_cast<const char *>(cur + (k + rows) * cur_stride + x),
-            _MM_HINT_T0);
-        _mm_prefetch(
-            reinterpret_cast<const char *>(ref + (k + rows) * stride + x),
-            _MM_HINT_T0);
-        __builtin_prefetch(copy + (k + rows) * stride + x, 1);
-        const __m256i a = _mm256_loadu_si256(
-            reinterpret_cast<const __m256i *>(cur + k * cur_stride + x));
-        const __m256i b = _mm256_loadu_si256(
-            reinterpret_cast<const __m256i *>(ref + k * stride + x));
-        _mm256_storeu_si256(reinterpret_cast<__m256i *>(copy + k * stride + x),
-                            a);
-        const __m256i d =
-            _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
-        pairs = _mm256_add_epi16(pairs, _mm256_maddubs_epi16(d, ones8));
+        const uint8_t *c = cur + k * cur_stride + x0;
+        const uint8_t *r = ref + k * ref_stride + x0;
+        uint8_t *o = kCopy ? copy + k * copy_stride + x0 : nullptr;
+        if (k == 0) {
+          for (int j = 0; j < n; j++)
+            pairs[j] = pair_sums<kCopy>(c, r, o, j, ones8);
+        } else {
+          for (int j = 0; j < n; j++)
+            pairs[j] =
+                _mm256_add_epi16(pairs[j], pair_sums<kCopy>(c, r, o, j, ones8));
+        }
       }
-      const __m256i quads = _mm256_madd_epi16(pairs, ones16);
-      _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + x / 4), quads);
-      // Eight blocks' flags: 32-bit masks narrowed to bytes, four in each
-      // 128-bit lane.
-      const __m256i above = _mm256_cmpgt_epi32(quads, limits);
-      const auto eight = static_cast<uint64_t>(static_cast<unsigned>(
-          _mm256_movemask_ps(_mm256_castsi256_ps(above))));
-      bits[x / 256] |= eight << ((x / 4) % 64);
-      const __m256i moving = _mm256_and_si256(above, _mm256_set1_epi32(1));
-      const __m256i zero = _mm256_setzero_si256();
-      const __m256i bytes =
-          _mm256_packs_epi16(_mm256_packs_epi32(moving, zero), zero);
-      const uint32_t low =
-          static_cast<uint32_t>(_mm256_extract_epi32(bytes, 0));
-      const uint32_t high =
-          static_cast<uint32_t>(_mm256_extract_epi32(bytes, 4));
-      std::memcpy(active + x / 4, &low, 4);
-      std::memcpy(active + x / 4 + 4, &high, 4);
+      for (int j = 0; j < n; j++) {
+        const int xb = (x0 + 32 * j) / 4;  // the first of eight blocks
+        const __m256i quads = _mm256_madd_epi16(pairs[j], ones16);
+        _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + xb), quads);
+        // Eight blocks' flags: 32-bit masks narrowed to bytes, four in each
+        // 128-bit lane.
+        const __m256i above = _mm256_cmpgt_epi32(quads, limits);
+        const auto eight = static_cast<uint64_t>(static_cast<unsigned>(
+            _mm256_movemask_ps(_mm256_castsi256_ps(above))));
+        bits[xb / 64] |= eight << (xb % 64);
+        const __m256i moving = _mm256_and_si256(above, _mm256_set1_epi32(1));
+        const __m256i zero = _mm256_setzero_si256();
+        const __m256i bytes =
+            _mm256_packs_epi16(_mm256_packs_epi32(moving, zero), zero);
+        const uint32_t low =
+            static_cast<uint32_t>(_mm256_extract_epi32(bytes, 0));
+        const uint32_t high =
+            static_cast<uint32_t>(_mm256_extract_epi32(bytes, 4));
+        std::memcpy(active + xb, &low, 4);
+        std::memcpy(active + xb + 4, &high, 4);
+      }
     }
+    x = vector_width;
   }
 #endif
   for (int b = x / 4; b < (width + 3) / 4; b++) sums[b] = 0;
   for (int k = 0; k < rows; k++) {
     const uint8_t *c = cur + k * cur_stride;
-    const uint8_t *r = ref + k * stride;
-    uint8_t *o = copy + k * stride;
+    const uint8_t *r = ref + k * ref_stride;
     if (gain_q8 == 256) {
       for (int i = x; i < width; i++) {
         const uint8_t a = c[i], b = r[i];
         sums[i / 4] += a > b ? a - b : b - a;
-        o[i] = a;
       }
     } else {
-      for (int i = x; i < width; i++) {
+      for (int i = x; i < width; i++)
         sums[i / 4] += compensated_difference(c[i], r[i], gain_q8);
-        o[i] = c[i];
-      }
     }
+    if (kCopy) std::copy(c + x, c + width, copy + k * copy_stride + x);
   }
   for (int b = x / 4; b < width / 4; b++) {
     active[b] = sums[b] > limit;
     bits[b / 64] |= static_cast<uint64_t>(active[b]) << (b % 64);
   }
+}
+
+}  // namespace
+
+void difference_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
+                               const uint8_t *ref, ptrdiff_t ref_stride,
+                               uint8_t *copy, ptrdiff_t copy_stride, int rows,
+                               uint16_t gain_q8, uint32_t limit, uint32_t *sums,
+                               uint8_t *active, uint64_t *bits, int width) {
+  if (copy)
+    block_sums_rows<true>(cur, cur_stride, ref, ref_stride, copy, copy_stride,
+                          rows, gain_q8, limit, sums, active, bits, width);
+  else
+    block_sums_rows<false>(cur, cur_stride, ref, ref_stride, nullptr, 0, rows,
+                           gain_q8, limit, sums, active, bits, width);
 }
 
 void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,

@@ -295,6 +295,30 @@ RELDISP_CORE_API void reldisp_analyzer_get_params (const ReldispAnalyzer *
 /* Forget the previous frames (after a flush or seek). */
 RELDISP_CORE_API void reldisp_analyzer_reset (ReldispAnalyzer * analyzer);
 
+/* Where the analyzer finds each camera's previous frame. */
+typedef enum
+{
+  /* The analyzer copies every frame it takes (the default): the caller may
+   * reuse a frame's memory as soon as the call returns. */
+  RELDISP_FRAMES_COPIED = 0,
+  /* The caller keeps the last frame it passed for each camera readable and
+   * unchanged until it passes that camera's next frame (or resets or frees
+   * the analyzer); the analyzer reads it there and copies nothing, which
+   * saves a third of the memory traffic of a frame.  Where a frame passed
+   * does not become the reference (a stale stereo frame, an error), the
+   * analyzer copies the one it replaces before returning. */
+  RELDISP_FRAMES_KEPT_BY_CALLER
+} ReldispFrameKeeping;
+
+/* Takes effect from the next frame.  Back to RELDISP_FRAMES_COPIED, the
+ * frames held are copied at once (RELDISP_ERROR_NO_MEMORY if that fails;
+ * the caller must then keep them or reset the analyzer). */
+RELDISP_CORE_API ReldispStatus reldisp_analyzer_set_frame_keeping
+    (ReldispAnalyzer * analyzer, ReldispFrameKeeping keeping);
+
+RELDISP_CORE_API ReldispFrameKeeping reldisp_analyzer_get_frame_keeping (const
+    ReldispAnalyzer * analyzer);
+
 /* Analyse one stereo frame.  A camera with no new frame since the last call
  * is passed as NULL (see RELDISP_FRAME_STALE).  On error *result is filled
  * with an empty result and reldisp_analyzer_last_error() says why. */

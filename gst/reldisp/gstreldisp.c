@@ -249,9 +249,18 @@ typedef struct
   /* Identity of the last buffer analysed per camera; never dereferenced. */
   gconstpointer last_buffer[2];
   GstClockTime last_pts[2];
-  /* Luma extracted from packed formats, and the motion masks. */
-  guint8 *luma[2];
-  gsize luma_size[2];
+  /* The frame last given to the core per camera.  The core reads it in
+   * place as the camera's previous frame (RELDISP_FRAMES_KEPT_BY_CALLER)
+   * instead of copying every frame, so it stays mapped until the camera's
+   * next frame has been given. */
+  GstVideoFrame kept[2];
+  gboolean kept_mapped[2];
+  /* Luma extracted from packed and RGB formats: two buffers per camera,
+   * the kept frame's and the next one's (luma_slot). */
+  guint8 *luma[2][2];
+  gsize luma_size[2][2];
+  gint luma_slot[2];
+  /* The motion masks. */
   guint8 *mask[2];
   gsize mask_size[2];
   GstRelDispSummary summary;
@@ -318,6 +327,8 @@ static gboolean gst_reldisp_sink_event (GstAggregator * agg,
     GstAggregatorPad * pad, GstEvent * event);
 static gboolean gst_reldisp_start (GstAggregator * agg);
 static gboolean gst_reldisp_stop (GstAggregator * agg);
+static gboolean gst_reldisp_propose_allocation (GstAggregator * agg,
+    GstAggregatorPad * pad, GstQuery * decide_query, GstQuery * query);
 static GstFlowReturn gst_reldisp_flush (GstAggregator * agg);
 static GstCaps *gst_reldisp_fixate_src_caps (GstAggregator * agg,
     GstCaps * caps);
@@ -684,6 +695,8 @@ gst_reldisp_class_init (GstRelDispClass * klass)
   agg_class->start = GST_DEBUG_FUNCPTR (gst_reldisp_start);
   agg_class->stop = GST_DEBUG_FUNCPTR (gst_reldisp_stop);
   agg_class->flush = GST_DEBUG_FUNCPTR (gst_reldisp_flush);
+  agg_class->propose_allocation =
+      GST_DEBUG_FUNCPTR (gst_reldisp_propose_allocation);
   agg_class->fixate_src_caps = GST_DEBUG_FUNCPTR (gst_reldisp_fixate_src_caps);
   vagg_class->update_caps = GST_DEBUG_FUNCPTR (gst_reldisp_update_caps);
   vagg_class->aggregate_frames =
@@ -763,15 +776,43 @@ gst_reldisp_init (GstRelDisp * self)
   self->pads[RELDISP_CAMERA_RIGHT] = add_always_pad (self, "sink_right");
 }
 
+/* Only once the core has forgotten the frames (reset or freed). */
 static void
-free_state (GstRelDispState * state)
+release_kept_frames (GstRelDispState * state)
 {
   gint c;
 
-  g_clear_pointer (&state->analyzer, reldisp_analyzer_free);
   for (c = 0; c < 2; c++) {
-    g_clear_pointer (&state->luma[c], g_free);
-    state->luma_size[c] = 0;
+    if (state->kept_mapped[c])
+      gst_video_frame_unmap (&state->kept[c]);
+    state->kept_mapped[c] = FALSE;
+  }
+}
+
+/* The frame just given to the core for camera becomes the kept one; the
+ * one before it is let go. */
+static void
+keep_frame (GstRelDispState * state, gint camera, GstVideoFrame * frame)
+{
+  if (state->kept_mapped[camera])
+    gst_video_frame_unmap (&state->kept[camera]);
+  state->kept[camera] = *frame;
+  state->kept_mapped[camera] = TRUE;
+  state->luma_slot[camera] ^= 1;
+}
+
+static void
+free_state (GstRelDispState * state)
+{
+  gint c, slot;
+
+  g_clear_pointer (&state->analyzer, reldisp_analyzer_free);
+  release_kept_frames (state);
+  for (c = 0; c < 2; c++) {
+    for (slot = 0; slot < 2; slot++) {
+      g_clear_pointer (&state->luma[c][slot], g_free);
+      state->luma_size[c][slot] = 0;
+    }
     g_clear_pointer (&state->mask[c], g_free);
     state->mask_size[c] = 0;
   }
@@ -982,6 +1023,7 @@ reset_stream_state (GstRelDispState * state)
 
   if (state->analyzer)
     reldisp_analyzer_reset (state->analyzer);
+  release_kept_frames (state);
   for (c = 0; c < 2; c++) {
     state->last_buffer[c] = NULL;
     state->last_pts[c] = GST_CLOCK_TIME_NONE;
@@ -1028,6 +1070,9 @@ gst_reldisp_start (GstAggregator * agg)
   g_mutex_lock (&self->analyzer_lock);
   free_state (&self->state);
   self->state.analyzer = reldisp_analyzer_new (NULL, &why);
+  if (self->state.analyzer)
+    reldisp_analyzer_set_frame_keeping (self->state.analyzer,
+        RELDISP_FRAMES_KEPT_BY_CALLER);
   g_mutex_unlock (&self->analyzer_lock);
   if (!self->state.analyzer) {
     GST_ELEMENT_ERROR (self, RESOURCE, FAILED,
@@ -1049,6 +1094,30 @@ gst_reldisp_stop (GstAggregator * agg)
   free_state (&self->state);
   g_mutex_unlock (&self->analyzer_lock);
   return ret;
+}
+
+/* Each camera's frame before the current one stays in use (the core reads
+ * it in place): upstream pools are asked for room for both, so that a
+ * small capture pool is not drained. */
+#define KEPT_BUFFERS_PER_CAMERA 2
+
+static gboolean
+gst_reldisp_propose_allocation (GstAggregator * agg, GstAggregatorPad * pad,
+    GstQuery * decide_query, GstQuery * query)
+{
+  GstAggregatorClass *parent = GST_AGGREGATOR_CLASS (parent_class);
+  GstCaps *caps = NULL;
+  GstVideoInfo info;
+
+  if (parent->propose_allocation && !parent->propose_allocation (agg, pad,
+          decide_query, query))
+    return FALSE;
+  gst_query_parse_allocation (query, &caps, NULL);
+  if (caps && gst_video_info_from_caps (&info, caps)
+      && gst_query_get_n_allocation_pools (query) == 0)
+    gst_query_add_allocation_pool (query, NULL, info.size,
+        KEPT_BUFFERS_PER_CAMERA, 0);
+  return TRUE;
 }
 
 static GstFlowReturn
@@ -1213,7 +1282,7 @@ luma_of_frame (GstRelDispState * state, gint camera, GstVideoFrame * frame,
   gint width = GST_VIDEO_FRAME_WIDTH (frame);
   gint height = GST_VIDEO_FRAME_HEIGHT (frame);
   gint pstride = GST_VIDEO_FRAME_COMP_PSTRIDE (frame, 0);
-  gint x, y;
+  gint x, y, slot;
   guint8 *dst;
 
   plane->width = width;
@@ -1225,10 +1294,11 @@ luma_of_frame (GstRelDispState * state, gint camera, GstVideoFrame * frame,
     return TRUE;
   }
 
-  if (!ensure_scratch (&state->luma[camera], &state->luma_size[camera],
-          (gsize) width * height))
+  slot = state->luma_slot[camera];
+  if (!ensure_scratch (&state->luma[camera][slot],
+          &state->luma_size[camera][slot], (gsize) width * height))
     return FALSE;
-  dst = state->luma[camera];
+  dst = state->luma[camera][slot];
 
   if (!GST_VIDEO_FORMAT_INFO_IS_RGB (finfo)) {
     /* Packed YUV (YUY2, UYVY): every pstride-th byte is Y. */
@@ -2044,6 +2114,13 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
       settings.output == GST_RELDISP_OUTPUT_MOTION ? state->mask[0] : NULL,
       width, settings.output == GST_RELDISP_OUTPUT_MOTION ?
       state->mask[1] : NULL, width, &result);
+  /* Whatever the outcome, the core may now read what it was given. */
+  for (c = 0; c < 2; c++) {
+    if (fresh[c]) {
+      keep_frame (state, c, &inputs[c]);
+      mapped[c] = FALSE;
+    }
+  }
   if (status != RELDISP_OK) {
     gchar *why = g_strdup (reldisp_analyzer_last_error (state->analyzer));
 

@@ -97,7 +97,9 @@ struct Figures {
 void run_size(int width, int height, int reps, int pairs, bool only_core) {
   const int frames = 16;
   const Sequence seq = render_sequence(width, height, frames);
+  // As the element runs it: the frames stay where the caller has them.
   ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  reldisp_analyzer_set_frame_keeping(analyzer, RELDISP_FRAMES_KEPT_BY_CALLER);
   Naive naive;
   std::vector<uint8_t> copy_left(static_cast<size_t>(width) * height);
   std::vector<uint8_t> copy_right(copy_left.size());
@@ -112,7 +114,18 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
     reldisp_analyzer_process(analyzer, &pl, &pr, timestamp += 33333333,
                              &result);
   };
+  ReldispAnalyzer *copying_analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  int64_t copying_timestamp = 0;
+  auto copying = [&](int i) {
+    const auto &l = seq.left[i % frames], &r = seq.right[i % frames];
+    const ReldispPlane pl{l.pixels.data(), width, height, l.stride};
+    const ReldispPlane pr{r.pixels.data(), width, height, r.stride};
+    reldisp_analyzer_process(copying_analyzer, &pl, &pr,
+                             copying_timestamp += 33333333, &result);
+  };
   ReldispAnalyzer *still_analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  reldisp_analyzer_set_frame_keeping(still_analyzer,
+                                     RELDISP_FRAMES_KEPT_BY_CALLER);
   int64_t still_timestamp = 0;
   auto still = [&](int) {
     const auto &l = seq.left[0], &r = seq.right[0];
@@ -136,9 +149,11 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
   std::vector<Figures> figures = {{"reldisp core", {}},
                                   {"naive OpenCV composition", {}},
                                   {"memcpy of both frames (floor)", {}},
-                                  {"reldisp core, nothing moving", {}}};
-  const std::function<void(int)> methods[] = {core, opencv, floor, still};
-  const size_t n_methods = only_core ? 1 : 4;
+                                  {"reldisp core, nothing moving", {}},
+                                  {"reldisp core, frames copied", {}}};
+  const std::function<void(int)> methods[] = {core, opencv, floor, still,
+                                              copying};
+  const size_t n_methods = only_core ? 1 : 5;
   for (int i = 0; i < frames; i++) core(i);  // warm up, allocate
   for (int rep = 0; rep < reps; rep++) {
     for (size_t m = 0; m < n_methods; m++) {
@@ -152,6 +167,7 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
   }
   reldisp_analyzer_free(analyzer);
   reldisp_analyzer_free(still_analyzer);
+  reldisp_analyzer_free(copying_analyzer);
   figures.resize(n_methods);
 
   std::printf("\n%dx%d GRAY8, %d repetitions of %d stereo pairs\n", width,
@@ -169,10 +185,12 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
   const double n = median(figures[1].per_pair_ms);
   const double m = median(figures[2].per_pair_ms);
   const double still_ms = median(figures[3].per_pair_ms);
+  const double copying_ms = median(figures[4].per_pair_ms);
   std::printf(
       "naive / reldisp = %.2fx (target >= 10x); reldisp / memcpy = "
-      "%.2fx (target <= 8x); nothing moving / memcpy = %.2fx\n",
-      n / c, c / m, still_ms / m);
+      "%.2fx (target <= 8x); nothing moving / memcpy = %.2fx; frames "
+      "copied: naive / reldisp = %.2fx\n",
+      n / c, c / m, still_ms / m, n / copying_ms);
   (void)naive.checksum;
 }
 

@@ -5,7 +5,8 @@ core_suites = {
     'params', 'bad-input', 'size-change-resets', 'time-resets',
     'edges-at-known-positions', 'against-reference', 'shifted-textures',
     'static-noise', 'border', 'vertical-offset', 'distance', 'stale-camera',
-    'masks', 'independent-instances', 'no-motion', 'min-pixels',
+    'kept-frames', 'masks', 'independent-instances', 'no-motion',
+    'min-pixels',
     'static-noise-10000', 'top-bottom-borders',
   ]],
   'scene' : ['test-scene.cpp', 120, [

@@ -631,6 +631,96 @@ void test_stale_camera() {
       g_assert_cmpint(r.regions[c][i].object, ==, 0);
 }
 
+// Frames kept by the caller give exactly what copied frames give, through
+// stale frames, errors, a time reset and switches between the two; the
+// caller scribbles over every frame as soon as the promise lets it go, so a
+// read of one the analyzer no longer owns changes the results.
+void test_kept_frames_match_copied() {
+  const int width = 200, height = 150, padding = 24;
+  Analyzer copied, kept;
+  g_assert_cmpint(reldisp_analyzer_set_frame_keeping(
+                      kept.handle, RELDISP_FRAMES_KEPT_BY_CALLER),
+                  ==, RELDISP_OK);
+  g_assert_cmpint(reldisp_analyzer_get_frame_keeping(kept.handle), ==,
+                  RELDISP_FRAMES_KEPT_BY_CALLER);
+  g_assert_cmpint(reldisp_analyzer_set_frame_keeping(
+                      kept.handle, static_cast<ReldispFrameKeeping>(7)),
+                  ==, RELDISP_ERROR_INVALID_ARGUMENT);
+
+  Texture wall(3, 110, 40, 10), body(4, 170, 50, 5);
+  std::mt19937 rng(11);
+  // The kept analyzer's frames: the last one given per camera is held.
+  Image held[2];
+  auto scribble = [](Image &image) {
+    std::fill(image.pixels.begin(), image.pixels.end(), uint8_t{0x5a});
+  };
+  int analysed = 0, valid = 0;
+  int64_t ts = 0;
+  for (int frame = 0; frame < 44; frame++) {
+    Image views[2] = {Image(width, height, padding),
+                      Image(width, height, padding)};
+    const double x = 30 + 3.5 * frame;
+    synthetic::render(views[0], &wall, 0, {x + 12, 25, x + 80, 130}, &body, 0);
+    synthetic::render(views[1], &wall, 0, {x, 25, x + 68, 130}, &body, 0);
+    synthetic::add_noise(views[0], 1.5, rng);
+    synthetic::add_noise(views[1], 1.5, rng);
+    ts += frame == 25 ? 10 * 1000000000LL : kFrameNs;  // a gap: reset
+    bool given[2] = {frame != 15, frame != 7 && frame != 16};
+    ReldispPlane planes[2] = {plane_of(views[0]), plane_of(views[1])};
+    if (frame == 30) planes[0].stride = width - 1;  // refused
+    if (frame == 33)
+      g_assert_cmpint(reldisp_analyzer_set_frame_keeping(kept.handle,
+                                                         RELDISP_FRAMES_COPIED),
+                      ==, RELDISP_OK);
+    if (frame == 37)
+      reldisp_analyzer_set_frame_keeping(kept.handle,
+                                         RELDISP_FRAMES_KEPT_BY_CALLER);
+    if (frame == 33) {
+      // Copying again: nothing held needs to stay.
+      scribble(held[0]);
+      scribble(held[1]);
+    }
+    const ReldispPlane *in[2] = {given[0] ? &planes[0] : nullptr,
+                                 given[1] ? &planes[1] : nullptr};
+    ReldispResult a, b;
+    const ReldispStatus sa =
+        reldisp_analyzer_process(copied.handle, in[0], in[1], ts, &a);
+    const ReldispStatus sb =
+        reldisp_analyzer_process(kept.handle, in[0], in[1], ts, &b);
+    g_assert_cmpint(sa, ==, sb);
+    g_assert_cmpint(sa, ==,
+                    frame == 30 ? RELDISP_ERROR_INVALID_FRAME : RELDISP_OK);
+    for (int c = 0; c < 2; c++) {
+      if (!given[c]) continue;
+      scribble(held[c]);  // the frame before this one is let go
+      held[c] = std::move(views[c]);
+    }
+    if (sa != RELDISP_OK) continue;
+    g_assert_cmpint(a.state, ==, b.state);
+    g_assert_cmpuint(a.n_objects, ==, b.n_objects);
+    for (int c = 0; c < 2; c++) {
+      const ReldispCameraMotion &ma = a.cameras[c], &mb = b.cameras[c];
+      g_assert_cmpint(ma.motion, ==, mb.motion);
+      g_assert_cmpfloat(ma.x0, ==, mb.x0);
+      g_assert_cmpfloat(ma.x1, ==, mb.x1);
+      g_assert_cmpfloat(ma.y0, ==, mb.y0);
+      g_assert_cmpfloat(ma.y1, ==, mb.y1);
+      g_assert_cmpuint(ma.moving_pixels, ==, mb.moving_pixels);
+      g_assert_cmpfloat(ma.noise_sigma, ==, mb.noise_sigma);
+      g_assert_cmpuint(a.n_regions[c], ==, b.n_regions[c]);
+    }
+    for (uint32_t i = 0; i < a.n_objects; i++) {
+      g_assert_cmpint(a.objects[i].valid, ==, b.objects[i].valid);
+      g_assert_cmpfloat(a.objects[i].disparity, ==, b.objects[i].disparity);
+    }
+    analysed += a.state == RELDISP_FRAME_ANALYSED;
+    valid += a.n_objects > 0 && a.objects[0].valid;
+  }
+  // The comparisons above were of real measurements.
+  g_assert_cmpint(analysed, >=, 30);
+  g_assert_cmpint(valid, >=, 20);
+}
+
 void test_masks() {
   const int width = 101, height = 77, stride = 128;
   Analyzer a;
@@ -803,6 +893,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/core/vertical-offset", test_vertical_offset_and_mismatch);
   g_test_add_func("/core/distance", test_distance_formulas);
   g_test_add_func("/core/stale-camera", test_stale_camera);
+  g_test_add_func("/core/kept-frames", test_kept_frames_match_copied);
   g_test_add_func("/core/masks", test_masks);
   g_test_add_func("/core/independent-instances", test_independent_instances);
   g_test_add_func("/core/no-motion", test_no_motion_no_object);
