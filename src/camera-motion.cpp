@@ -309,37 +309,21 @@ void CameraMotion::coarse_pass(const ReldispPlane &frame, uint16_t gain_q8,
   if (copy) next_reference_.resize(static_cast<size_t>(w) * h);
   blocks_x_ = (w + kBlockSize - 1) / kBlockSize;
   blocks_y_ = (h + kBlockSize - 1) / kBlockSize;
-  block_sums_.resize(blocks_x_);
-  active_.resize(static_cast<size_t>(blocks_x_) * blocks_y_);
+  block_words_ = (blocks_x_ + 63) / 64;
+  moving_bits_.resize(static_cast<size_t>(blocks_y_) * block_words_);
   row_moves_.resize(blocks_y_);
-  const int full_blocks = w / kBlockSize;
-  const int last_columns = w - full_blocks * kBlockSize;
-  const int nw = (blocks_x_ + 63) / 64;
-  row_bits_.resize(static_cast<size_t>(blocks_y_) * nw);
+  const int last_columns = w % kBlockSize;
   for (int by = 0; by < blocks_y_; by++) {
     const int y = by * kBlockSize;
     const int rows = std::min(kBlockSize, h - y);
-    uint8_t *active = active_.data() + static_cast<size_t>(by) * blocks_x_;
-    uint64_t *bits = row_bits_.data() + static_cast<size_t>(by) * nw;
-    const uint32_t *sums = block_sums_.data();
-    kernels::difference_and_block_sums(
+    row_moves_[by] = kernels::moving_blocks(
         frame.data + static_cast<ptrdiff_t>(y) * frame.stride, frame.stride,
         reference_data_ + y * reference_stride_, reference_stride_,
         copy ? next_reference_.data() + static_cast<size_t>(y) * w : nullptr, w,
         rows, gain_q8,
         static_cast<uint32_t>(block_threshold * rows * kBlockSize),
-        block_sums_.data(), active, bits, w);
-    if (last_columns) {
-      active[full_blocks] =
-          sums[full_blocks] >
-          static_cast<uint32_t>(block_threshold * rows * last_columns);
-      bits[full_blocks / 64] |= static_cast<uint64_t>(active[full_blocks])
-                                << (full_blocks % 64);
-    }
-    // The later passes over the grid skip rows with no moving block.
-    uint64_t any = 0;
-    for (int i = 0; i < nw; i++) any |= bits[i];
-    row_moves_[by] = any != 0;
+        static_cast<uint32_t>(block_threshold * rows * last_columns),
+        moving_bits_.data() + static_cast<size_t>(by) * block_words_, w);
   }
 }
 
@@ -388,6 +372,38 @@ int next_bit(const uint64_t *bits, int nw, int from, bool set) {
   return i * 64 + __builtin_ctzll(word);
 }
 
+// The last set bit before end, or -1.
+int last_bit_before(const uint64_t *bits, int end) {
+  if (end <= 0) return -1;
+  int i = (end - 1) / 64;
+  const int used = (end - 1) % 64 + 1;  // bits of word i below end
+  uint64_t word =
+      bits[i] & (used == 64 ? ~uint64_t{0} : (uint64_t{1} << used) - 1);
+  while (!word) {
+    if (--i < 0) return -1;
+    word = bits[i];
+  }
+  return i * 64 + 63 - __builtin_clzll(word);
+}
+
+// The set bits in [from, to).
+int count_bits(const uint64_t *bits, int from, int to) {
+  int count = 0;
+  while (from < to) {
+    const int i = from / 64, lo = from % 64;
+    const int hi = std::min(64, lo + (to - from));
+    uint64_t word = bits[i] >> lo;
+    if (hi - lo < 64) word &= (uint64_t{1} << (hi - lo)) - 1;
+    count += __builtin_popcountll(word);
+    from += hi - lo;
+  }
+  return count;
+}
+
+bool test_bit(const uint64_t *bits, int i) {
+  return (bits[i / 64] >> (i % 64)) & 1;
+}
+
 }  // namespace
 
 void CameraMotion::find_components(int merge_blocks, bool single_region) {
@@ -402,11 +418,12 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
       bx % 64 ? (uint64_t{1} << (bx % 64)) - 1 : ~uint64_t{0};
   grown_bits_.resize(nw);
   shift_scratch_.resize(nw);
-  // The coarse pass left the moving blocks in row_bits_: they are grown in
-  // place.
+  row_bits_.resize(static_cast<size_t>(by) * nw);
+  // Rows with no moving block are never read below.
   for (int y = 0; y < by; y++) {
     if (!row_moves_[y]) continue;
     uint64_t *bits = row_bits_.data() + static_cast<size_t>(y) * nw;
+    std::copy(moving_row(y), moving_row(y) + nw, bits);
     // Dilation by m as dilations by growing steps: radius r and step
     // s <= r + 1 give radius r + s with no gap.
     for (int r = 0; r < m;) {
@@ -468,10 +485,9 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
     const int r = root(static_cast<int>(i));
     const Run &run = runs_[i];
     // The run's moving blocks; a run grown from the rows around it has none.
-    const uint8_t *a = active_.data() + static_cast<size_t>(run.y) * bx;
-    int first = run.x0, last = run.x1 - 1;
-    while (first <= last && !a[first]) first++;
-    while (last >= first && !a[last]) last--;
+    const uint64_t *moving = moving_row(run.y);
+    const int first = std::min(run.x1, next_bit(moving, nw, run.x0, true));
+    const int last = first < run.x1 ? last_bit_before(moving, run.x1) : -1;
     const Component piece =
         first <= last
             ? Component{run.x0, run.y, run.x1,   run.y + 1,
@@ -784,15 +800,13 @@ uint64_t CameraMotion::moving_block_area(int label, int x0, int x1, int y0,
     const int rows =
         overlap(run.y * kBlockSize, (run.y + 1) * kBlockSize, y0, y1);
     if (!rows) continue;
-    const uint8_t *a = active_.data() + static_cast<size_t>(run.y) * blocks_x_;
-    uint32_t whole = 0;
-    for (int x = std::max(run.x0, whole_begin); x < std::min(run.x1, whole_end);
-         x++)
-      whole += a[x];
+    const uint64_t *moving = moving_row(run.y);
+    const int whole = count_bits(moving, std::max(run.x0, whole_begin),
+                                 std::min(run.x1, whole_end));
     area += static_cast<uint64_t>(whole) * kBlockSize * rows;
     for (int k = 0; k < n_cut; k++) {
       const int b = cut[k];
-      if (b >= run.x0 && b < run.x1 && a[b])
+      if (b >= run.x0 && b < run.x1 && test_bit(moving, b))
         area += static_cast<uint64_t>(
                     overlap(b * kBlockSize, (b + 1) * kBlockSize, x0, x1)) *
                 rows;

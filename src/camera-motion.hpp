@@ -147,14 +147,18 @@ class CameraMotion {
   std::vector<uint16_t> kernel_v_;
   double kernel_energy_ = 1.0;  // sum of squared 2D weights (as fractions)
 
-  // The coarse grid: block sums, which blocks move, their components.
+  // The coarse grid: which blocks move, their components.
   int blocks_x_ = 0;
   int blocks_y_ = 0;
-  std::vector<uint32_t> block_sums_;
-  std::vector<uint8_t> active_;
+  int block_words_ = 0;  // 64-bit words per row of blocks
+  // The moving blocks as bits, 64 to a word, a row of blocks at a time.
+  std::vector<uint64_t> moving_bits_;
+  const uint64_t *moving_row(int by) const {
+    return moving_bits_.data() + static_cast<size_t>(by) * block_words_;
+  }
   std::vector<uint8_t> row_moves_;  // per block row: any block moves
-  // The moving blocks as bits, grown along rows; one row grown along
-  // columns too; scratch for the growing.
+  // The moving blocks grown along rows; one row grown along columns too;
+  // scratch for the growing.
   std::vector<uint64_t> row_bits_;
   std::vector<uint64_t> grown_bits_;
   std::vector<uint64_t> shift_scratch_;

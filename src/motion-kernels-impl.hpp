@@ -53,21 +53,22 @@ inline __m256i pair_sums(const uint8_t *c, const uint8_t *r, uint8_t *o, int j,
 
 // The coarse pass's body; kCopy says whether cur is copied into copy.
 template <bool kCopy>
-void block_sums_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
-                     const uint8_t *__restrict ref, ptrdiff_t ref_stride,
-                     uint8_t *__restrict copy, ptrdiff_t copy_stride, int rows,
-                     uint16_t gain_q8, uint32_t limit,
-                     uint32_t *__restrict sums, uint8_t *__restrict active,
-                     uint64_t *__restrict bits, int width) {
+bool moving_blocks_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
+                        const uint8_t *__restrict ref, ptrdiff_t ref_stride,
+                        uint8_t *__restrict copy, ptrdiff_t copy_stride,
+                        int rows, uint16_t gain_q8, uint32_t limit,
+                        uint32_t last_limit, uint64_t *__restrict bits,
+                        int width) {
   const int blocks = (width + 3) / 4;
-  for (int i = 0; i < (blocks + 63) / 64; i++) bits[i] = 0;
+  const int words = (blocks + 63) / 64;
+  for (int i = 0; i < words; i++) bits[i] = 0;
   int x = 0;
 #if defined(__AVX2__)
   if (gain_q8 == 256) {
     // Byte pairs summed into 16 bits row by row (a block of four rows stays
     // below 4 * 2 * 255), then pairs of pairs into 32 bits: lane i holds
-    // block i, so no shuffle is needed, and the sums are written once.
-    // Whole rows in turn are two streams the hardware prefetcher follows;
+    // block i, so eight blocks' flags come out of one comparison.  Whole
+    // rows in turn are two streams the hardware prefetcher follows;
     // walking the four rows together was slower.  kChunk pixels at a time
     // keep the pair sums in a small buffer.
     constexpr int kChunk = 1024;
@@ -92,64 +93,58 @@ void block_sums_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
         }
       }
       for (int j = 0; j < n; j++) {
-        const int xb = (x0 + 32 * j) / 4;  // the first of eight blocks
-        const __m256i quads = _mm256_madd_epi16(pairs[j], ones16);
-        _mm256_storeu_si256(reinterpret_cast<__m256i *>(sums + xb), quads);
-        // Eight blocks' flags: 32-bit masks narrowed to bytes, four in each
-        // 128-bit lane.
-        const __m256i above = _mm256_cmpgt_epi32(quads, limits);
+        const int first = (x0 + 32 * j) / 4;  // of the eight blocks
+        const __m256i above =
+            _mm256_cmpgt_epi32(_mm256_madd_epi16(pairs[j], ones16), limits);
         const auto eight = static_cast<uint64_t>(static_cast<unsigned>(
             _mm256_movemask_ps(_mm256_castsi256_ps(above))));
-        bits[xb / 64] |= eight << (xb % 64);
-        const __m256i moving = _mm256_and_si256(above, _mm256_set1_epi32(1));
-        const __m256i zero = _mm256_setzero_si256();
-        const __m256i bytes =
-            _mm256_packs_epi16(_mm256_packs_epi32(moving, zero), zero);
-        const uint32_t low =
-            static_cast<uint32_t>(_mm256_extract_epi32(bytes, 0));
-        const uint32_t high =
-            static_cast<uint32_t>(_mm256_extract_epi32(bytes, 4));
-        std::memcpy(active + xb, &low, 4);
-        std::memcpy(active + xb + 4, &high, 4);
+        bits[first / 64] |= eight << (first % 64);
       }
     }
     x = vector_width;
   }
 #endif
-  for (int b = x / 4; b < (width + 3) / 4; b++) sums[b] = 0;
-  for (int k = 0; k < rows; k++) {
-    const uint8_t *c = cur + k * cur_stride;
-    const uint8_t *r = ref + k * ref_stride;
-    if (gain_q8 == 256) {
-      for (int i = x; i < width; i++) {
-        const uint8_t a = c[i], b = r[i];
-        sums[i / 4] += a > b ? a - b : b - a;
+  // The rest (all of it without AVX2 or with a gain), a block at a time.
+  for (int b = x / 4; b < blocks; b++) {
+    const int x1 = std::min(width, 4 * b + 4);
+    uint32_t sum = 0;
+    for (int k = 0; k < rows; k++) {
+      const uint8_t *c = cur + k * cur_stride;
+      const uint8_t *r = ref + k * ref_stride;
+      if (gain_q8 == 256) {
+        for (int i = 4 * b; i < x1; i++)
+          sum += c[i] > r[i] ? c[i] - r[i] : r[i] - c[i];
+      } else {
+        for (int i = 4 * b; i < x1; i++)
+          sum += compensated_difference(c[i], r[i], gain_q8);
       }
-    } else {
-      for (int i = x; i < width; i++)
-        sums[i / 4] += compensated_difference(c[i], r[i], gain_q8);
     }
-    if (kCopy) std::copy(c + x, c + width, copy + k * copy_stride + x);
+    if (sum > (x1 - 4 * b == 4 ? limit : last_limit))
+      bits[b / 64] |= uint64_t{1} << (b % 64);
   }
-  for (int b = x / 4; b < width / 4; b++) {
-    active[b] = sums[b] > limit;
-    bits[b / 64] |= static_cast<uint64_t>(active[b]) << (b % 64);
+  if (kCopy) {
+    for (int k = 0; k < rows; k++)
+      std::copy(cur + k * cur_stride + x, cur + k * cur_stride + width,
+                copy + k * copy_stride + x);
   }
+  uint64_t any = 0;
+  for (int i = 0; i < words; i++) any |= bits[i];
+  return any != 0;
 }
 
 }  // namespace
 
-void difference_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
-                               const uint8_t *ref, ptrdiff_t ref_stride,
-                               uint8_t *copy, ptrdiff_t copy_stride, int rows,
-                               uint16_t gain_q8, uint32_t limit, uint32_t *sums,
-                               uint8_t *active, uint64_t *bits, int width) {
+bool moving_blocks(const uint8_t *cur, ptrdiff_t cur_stride, const uint8_t *ref,
+                   ptrdiff_t ref_stride, uint8_t *copy, ptrdiff_t copy_stride,
+                   int rows, uint16_t gain_q8, uint32_t limit,
+                   uint32_t last_limit, uint64_t *bits, int width) {
   if (copy)
-    block_sums_rows<true>(cur, cur_stride, ref, ref_stride, copy, copy_stride,
-                          rows, gain_q8, limit, sums, active, bits, width);
-  else
-    block_sums_rows<false>(cur, cur_stride, ref, ref_stride, nullptr, 0, rows,
-                           gain_q8, limit, sums, active, bits, width);
+    return moving_blocks_rows<true>(cur, cur_stride, ref, ref_stride, copy,
+                                    copy_stride, rows, gain_q8, limit,
+                                    last_limit, bits, width);
+  return moving_blocks_rows<false>(cur, cur_stride, ref, ref_stride, nullptr, 0,
+                                   rows, gain_q8, limit, last_limit, bits,
+                                   width);
 }
 
 void difference(const uint8_t *__restrict cur, const uint8_t *__restrict ref,

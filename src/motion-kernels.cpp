@@ -10,10 +10,9 @@ namespace kernels {
 
 #define RELDISP_DECLARE_VARIANT(ns)                                            \
   namespace ns {                                                               \
-  void difference_and_block_sums(const uint8_t *, ptrdiff_t, const uint8_t *,  \
-                                 ptrdiff_t, uint8_t *, ptrdiff_t, int,         \
-                                 uint16_t, uint32_t, uint32_t *, uint8_t *,    \
-                                 uint64_t *, int);                             \
+  bool moving_blocks(const uint8_t *, ptrdiff_t, const uint8_t *, ptrdiff_t,   \
+                     uint8_t *, ptrdiff_t, int, uint16_t, uint32_t, uint32_t,  \
+                     uint64_t *, int);                                         \
   void difference(const uint8_t *, const uint8_t *, uint16_t, uint8_t *, int); \
   void filter_row(const uint8_t *, const uint16_t *, int, int, uint16_t *);    \
   void filter_column(const uint16_t *const *, const uint16_t *, int, int,      \
@@ -51,14 +50,13 @@ bool use_avx2() {
 #define RELDISP_DISPATCH(call) (baseline::call)
 #endif
 
-void difference_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
-                               const uint8_t *ref, ptrdiff_t ref_stride,
-                               uint8_t *copy, ptrdiff_t copy_stride, int rows,
-                               uint16_t gain_q8, uint32_t limit, uint32_t *sums,
-                               uint8_t *active, uint64_t *bits, int width) {
-  RELDISP_DISPATCH(difference_and_block_sums(cur, cur_stride, ref, ref_stride,
-                                             copy, copy_stride, rows, gain_q8,
-                                             limit, sums, active, bits, width));
+bool moving_blocks(const uint8_t *cur, ptrdiff_t cur_stride, const uint8_t *ref,
+                   ptrdiff_t ref_stride, uint8_t *copy, ptrdiff_t copy_stride,
+                   int rows, uint16_t gain_q8, uint32_t limit,
+                   uint32_t last_limit, uint64_t *bits, int width) {
+  return RELDISP_DISPATCH(moving_blocks(cur, cur_stride, ref, ref_stride, copy,
+                                        copy_stride, rows, gain_q8, limit,
+                                        last_limit, bits, width));
 }
 
 void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,

@@ -25,17 +25,15 @@ inline int scaled(uint8_t value, uint16_t gain_q8) {
 }
 
 // The coarse pass over one row of blocks (rows <= 4 rows of the frame):
-// sums[x / 4] = the sum of d = |cur - ref * gain| over the block's pixels,
-// active[x / 4] = 1 where that is above limit (0 else) for the whole
-// blocks, the same in bits (bit x / 4 % 64 of word x / 256; every block's
-// word is written, a last block that is not whole left 0).  When copy is
-// not null, each row of cur is also copied into it, at about the cost of
-// the copy.
-void difference_and_block_sums(const uint8_t *cur, ptrdiff_t cur_stride,
-                               const uint8_t *ref, ptrdiff_t ref_stride,
-                               uint8_t *copy, ptrdiff_t copy_stride, int rows,
-                               uint16_t gain_q8, uint32_t limit, uint32_t *sums,
-                               uint8_t *active, uint64_t *bits, int width);
+// bit b % 64 of bits[b / 64] is set where the sum of d = |cur - ref * gain|
+// over block b (columns 4b .. 4b + 3) is above limit, or above last_limit
+// for a last block narrower than 4; the other bits of the row's words are
+// cleared.  When copy is not null, each row of cur is also copied into it,
+// at about the cost of the copy.  Returns whether any block moves.
+bool moving_blocks(const uint8_t *cur, ptrdiff_t cur_stride, const uint8_t *ref,
+                   ptrdiff_t ref_stride, uint8_t *copy, ptrdiff_t copy_stride,
+                   int rows, uint16_t gain_q8, uint32_t limit,
+                   uint32_t last_limit, uint64_t *bits, int width);
 
 // diff[x] = |cur[x] - ref[x] * gain|.
 void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,

@@ -18,7 +18,9 @@ core_suites = {
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity',
   ]],
-  'kernels' : ['test-kernels.cpp', 60, ['strip-matches-definition']],
+  'kernels' : ['test-kernels.cpp', 60, [
+    'strip-matches-definition', 'moving-blocks-match-definition',
+  ]],
 }
 
 foreach prefix, spec : core_suites

@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 //
-// The strip kernel against the motion pass's definition written out pixel
-// by pixel: both instruction sets, every radius, strips at the frame's
-// edges and narrower than a full strip, with and without gain.
+// The kernels against the motion pass's definition written out pixel by
+// pixel, in both instruction sets.  The strip kernel: every radius, strips
+// at the frame's edges and narrower than a full strip, with and without
+// gain.  The coarse pass: widths around the vector and chunk sizes, partial
+// blocks, one to four rows, gain, with and without the copy.
 
 #include <glib.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -19,6 +22,9 @@ namespace kernels {
 namespace baseline {
 uint32_t project_strip(const StripInput &, int, int, int, int, uint16_t *,
                        uint32_t *, int32_t *, float *);
+bool moving_blocks(const uint8_t *, ptrdiff_t, const uint8_t *, ptrdiff_t,
+                   uint8_t *, ptrdiff_t, int, uint16_t, uint32_t, uint32_t,
+                   uint64_t *, int);
 }  // namespace baseline
 }  // namespace kernels
 }  // namespace reldisp
@@ -162,11 +168,95 @@ void test_strip_matches_definition() {
   g_assert_cmpint(with_moving, >, checked / 2);
 }
 
+// Which blocks of one row of blocks move, by the definition.
+std::vector<uint64_t> moving_blocks_reference(const std::vector<uint8_t> &cur,
+                                              const std::vector<uint8_t> &ref,
+                                              int stride, int rows, int width,
+                                              uint16_t gain, uint32_t limit,
+                                              uint32_t last_limit) {
+  const int blocks = (width + 3) / 4;
+  std::vector<uint64_t> bits((blocks + 63) / 64, 0);
+  for (int b = 0; b < blocks; b++) {
+    const int x1 = std::min(width, 4 * b + 4);
+    uint32_t sum = 0;
+    for (int y = 0; y < rows; y++)
+      for (int x = 4 * b; x < x1; x++) {
+        const int scaled = reldisp::kernels::scaled(ref[y * stride + x], gain);
+        sum += std::abs(cur[y * stride + x] - scaled);
+      }
+    if (sum > (x1 - 4 * b == 4 ? limit : last_limit))
+      bits[b / 64] |= uint64_t{1} << (b % 64);
+  }
+  return bits;
+}
+
+void test_moving_blocks_match_definition() {
+  using Kernel = bool (*)(const uint8_t *, ptrdiff_t, const uint8_t *,
+                          ptrdiff_t, uint8_t *, ptrdiff_t, int, uint16_t,
+                          uint32_t, uint32_t, uint64_t *, int);
+  const Kernel kernels[] = {reldisp::kernels::moving_blocks,
+                            reldisp::kernels::baseline::moving_blocks};
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> level(0, 255), step(-30, 30);
+  int checked = 0, some_moving = 0, some_still = 0;
+  for (int width : {1, 3, 4, 31, 32, 33, 63, 64, 100, 1024, 1057, 2100}) {
+    const int stride = width + 13, height = 4;
+    std::vector<uint8_t> cur(stride * height), ref(stride * height);
+    for (int y = 0; y < height; y++)
+      for (int x = 0; x < width; x++) {
+        ref[y * stride + x] = static_cast<uint8_t>(level(rng));
+        // Patches that move a lot, the rest a little.
+        const bool patch = (x / 9) % 3 == 0;
+        const int v = ref[y * stride + x] + (patch ? step(rng) : step(rng) / 6);
+        cur[y * stride + x] = static_cast<uint8_t>(std::clamp(v, 0, 255));
+      }
+    for (int rows = 1; rows <= 4; rows++) {
+      for (uint16_t gain : {256, 240, 275}) {
+        const uint32_t limit = 40 * rows, last_limit = 10 * rows * (width % 4);
+        const std::vector<uint64_t> want = moving_blocks_reference(
+            cur, ref, stride, rows, width, gain, limit, last_limit);
+        bool any = false;
+        for (uint64_t word : want) any |= word != 0;
+        for (Kernel kernel : kernels) {
+          for (bool copy : {false, true}) {
+            // Stale bits and copy bytes beyond what must be written.
+            std::vector<uint64_t> bits(want.size() + 1, ~uint64_t{0});
+            std::vector<uint8_t> copied(stride * height, 0xee);
+            const bool moves =
+                kernel(cur.data(), stride, ref.data(), stride,
+                       copy ? copied.data() : nullptr, stride, rows, gain,
+                       limit, last_limit, bits.data(), width);
+            g_assert_cmpint(moves, ==, any);
+            for (size_t i = 0; i < want.size(); i++)
+              g_assert_cmpuint(bits[i], ==, want[i]);
+            g_assert_cmpuint(bits[want.size()], ==, ~uint64_t{0});
+            for (int y = 0; y < height; y++)
+              for (int x = 0; x < stride; x++)
+                g_assert_cmpint(
+                    copied[y * stride + x], ==,
+                    copy && y < rows && x < width ? cur[y * stride + x] : 0xee);
+            checked++;
+          }
+        }
+        some_moving += any;
+        for (size_t b = 0; b < static_cast<size_t>((width + 3) / 4); b++)
+          some_still += !((want[b / 64] >> (b % 64)) & 1);
+      }
+    }
+  }
+  g_assert_cmpint(checked, ==, 12 * 4 * 3 * 2 * 2);
+  // Both answers occur, so the comparisons above mean something.
+  g_assert_cmpint(some_moving, >, 100);
+  g_assert_cmpint(some_still, >, 1000);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/kernels/strip-matches-definition",
                   test_strip_matches_definition);
+  g_test_add_func("/kernels/moving-blocks-match-definition",
+                  test_moving_blocks_match_definition);
   return g_test_run();
 }
