@@ -206,16 +206,18 @@ namespace {
 // the lowest level of a histogram of magnitudes).
 double histogram_median(const uint32_t *histogram, int n, int first,
                         uint32_t samples, bool magnitudes) {
-  const double half = samples * 0.5;
-  double cumulative = 0.0;
+  // Counted in integers: a sum in double would make each bin wait for the
+  // one before it.
+  uint64_t cumulative = 0;
   for (int i = 0; i < n; i++) {
-    const double next = cumulative + histogram[i];
-    if (next >= half && histogram[i] > 0) {
+    const uint64_t next = cumulative + histogram[i];
+    if (2 * next >= samples && histogram[i] > 0) {
       const int k = first + i;
       const bool zero_bin = magnitudes && k == 0;
       const double low = zero_bin ? 0.0 : k - 0.5;
       const double width = zero_bin ? 0.5 : 1.0;
-      return low + width * (half - cumulative) / histogram[i];
+      return low + width * (samples * 0.5 - static_cast<double>(cumulative)) /
+                       histogram[i];
     }
     cumulative = next;
   }

@@ -36,15 +36,26 @@ inline uint8_t compensated_difference(uint8_t a, uint8_t reference,
 namespace {
 
 #if defined(__AVX2__)
+// GCC folds each load into both subtractions that use it, so every vector
+// is read twice; the coarse pass is bound by its loads, and read once it
+// ran a quarter faster.
+inline void keep_in_registers(__m256i &a, __m256i &b) {
+#if defined(__GNUC__)
+  __asm__("" : "+x"(a), "+x"(b));
+#else
+  (void)a;
+  (void)b;
+#endif
+}
+
 // |c - r| over 32 pixels from 32 * j, byte pairs summed; c copied to o.
 template <bool kCopy>
 inline __m256i pair_sums(const uint8_t *c, const uint8_t *r, uint8_t *o, int j,
                          __m256i ones8) {
-  const __m256i a =
-      _mm256_loadu_si256(reinterpret_cast<const __m256i *>(c + 32 * j));
-  const __m256i b =
-      _mm256_loadu_si256(reinterpret_cast<const __m256i *>(r + 32 * j));
+  __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i *>(c + 32 * j));
+  __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i *>(r + 32 * j));
   if (kCopy) _mm256_storeu_si256(reinterpret_cast<__m256i *>(o + 32 * j), a);
+  keep_in_registers(a, b);
   const __m256i d =
       _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
   return _mm256_maddubs_epi16(d, ones8);
