@@ -412,19 +412,20 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   const int bx = blocks_x_, by = blocks_y_;
   // Growing the moving blocks by merge_blocks joins the parts of one mover
   // (an arm and a torso) and leaves a margin around each.  The grid is
-  // grown as bits, 64 blocks to a word; rows without a moving block within
-  // merge_blocks are skipped.
+  // grown as bits, 64 blocks to a word: along rows, then along columns.
   const int m = merge_blocks;
   const int nw = (bx + 63) / 64;
+  const size_t grid_words = static_cast<size_t>(by) * nw;
   const uint64_t last_word_mask =
       bx % 64 ? (uint64_t{1} << (bx % 64)) - 1 : ~uint64_t{0};
-  grown_bits_.resize(nw);
   shift_scratch_.resize(nw);
-  row_bits_.resize(static_cast<size_t>(by) * nw);
-  // Rows with no moving block are never read below.
+  row_bits_.resize(grid_words);
   for (int y = 0; y < by; y++) {
-    if (!row_moves_[y]) continue;
     uint64_t *bits = row_bits_.data() + static_cast<size_t>(y) * nw;
+    if (!row_moves_[y]) {
+      std::fill(bits, bits + nw, 0);
+      continue;
+    }
     std::copy(moving_row(y), moving_row(y) + nw, bits);
     // Dilation by m as dilations by growing steps: radius r and step
     // s <= r + 1 give radius r + s with no gap.
@@ -434,6 +435,26 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
       r += step;
     }
     bits[nw - 1] &= last_word_mask;
+  }
+  // The same steps along columns, whole rows of words at a time.
+  grown_bits_.resize(grid_words);
+  for (int r = 0; r < m;) {
+    const int step = std::min(r + 1, m - r);
+    std::copy(row_bits_.begin(), row_bits_.end(), grown_bits_.begin());
+    for (int y = 0; y < by; y++) {
+      uint64_t *out = row_bits_.data() + static_cast<size_t>(y) * nw;
+      if (y >= step) {
+        const uint64_t *above =
+            grown_bits_.data() + static_cast<size_t>(y - step) * nw;
+        for (int i = 0; i < nw; i++) out[i] |= above[i];
+      }
+      if (y + step < by) {
+        const uint64_t *below =
+            grown_bits_.data() + static_cast<size_t>(y + step) * nw;
+        for (int i = 0; i < nw; i++) out[i] |= below[i];
+      }
+    }
+    r += step;
   }
 
   // Runs of grown blocks, joined with the overlapping runs of the row above.
@@ -446,24 +467,15 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
     return i;
   };
   size_t above_begin = 0, above_end = 0;
-  std::vector<uint64_t> &g = grown_bits_;
   for (int y = 0; y < by; y++) {
     const size_t row_begin = runs_.size();
-    // Rows with no moving block within m rows are skipped whole.
+    const uint64_t *g = row_bits_.data() + static_cast<size_t>(y) * nw;
     bool any = false;
-    for (int k = std::max(0, y - m); k <= std::min(by - 1, y + m); k++) {
-      if (!row_moves_[k]) continue;
-      const uint64_t *h = row_bits_.data() + static_cast<size_t>(k) * nw;
-      if (!any)
-        std::copy(h, h + nw, g.begin());
-      else
-        for (int i = 0; i < nw; i++) g[i] |= h[i];
-      any = true;
-    }
-    int x = any ? next_bit(g.data(), nw, 0, true) : bx;
+    for (int i = 0; i < nw; i++) any |= g[i] != 0;
+    int x = any ? next_bit(g, nw, 0, true) : bx;
     while (x < bx) {
       const int start = x;
-      x = std::min(bx, next_bit(g.data(), nw, start, false));
+      x = std::min(bx, next_bit(g, nw, start, false));
       const int index = static_cast<int>(runs_.size());
       runs_.push_back({y, start, x, index});
       // Both rows' runs are in order: the ones above that end before this
@@ -474,7 +486,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
         const int a = root(index), b = root(static_cast<int>(j));
         if (a != b) runs_[std::max(a, b)].parent = std::min(a, b);
       }
-      x = x < bx ? next_bit(g.data(), nw, x, true) : bx;
+      x = x < bx ? next_bit(g, nw, x, true) : bx;
     }
     above_begin = row_begin;
     above_end = runs_.size();

@@ -157,8 +157,8 @@ class CameraMotion {
     return moving_bits_.data() + static_cast<size_t>(by) * block_words_;
   }
   std::vector<uint8_t> row_moves_;  // per block row: any block moves
-  // The moving blocks grown along rows; one row grown along columns too;
-  // scratch for the growing.
+  // The moving blocks grown along rows and columns; scratch for the
+  // growing.
   std::vector<uint64_t> row_bits_;
   std::vector<uint64_t> grown_bits_;
   std::vector<uint64_t> shift_scratch_;
