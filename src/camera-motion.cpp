@@ -345,7 +345,19 @@ namespace {
 // bits |= (bits << step) | (bits >> step) along a row of nw words, bit x of
 // the row being bit x % 64 of word x / 64; scratch holds nw words.
 void shift_or(uint64_t *bits, int nw, int step, uint64_t *scratch) {
-  std::copy(bits, bits + nw, scratch);
+  if (step < 64) {
+    // In place: the word below is kept as it was before this pass.
+    uint64_t below = 0;
+    for (int i = 0; i < nw; i++) {
+      const uint64_t word = bits[i];
+      const uint64_t above = i + 1 < nw ? bits[i + 1] : 0;
+      bits[i] = word | word << step | below >> (64 - step) | word >> step |
+                above << (64 - step);
+      below = word;
+    }
+    return;
+  }
+  for (int i = 0; i < nw; i++) scratch[i] = bits[i];
   const int words = step / 64, offset = step % 64;
   for (int i = 0; i < nw; i++) {
     uint64_t from_below = 0, from_above = 0;  // bits x - step, x + step
@@ -388,6 +400,15 @@ int last_bit_before(const uint64_t *bits, int end) {
   return i * 64 + 63 - __builtin_clzll(word);
 }
 
+// Inline: without a popcnt instruction in the baseline build GCC calls a
+// library function.
+int popcount(uint64_t w) {
+  w -= (w >> 1) & 0x5555555555555555u;
+  w = (w & 0x3333333333333333u) + ((w >> 2) & 0x3333333333333333u);
+  w = (w + (w >> 4)) & 0x0f0f0f0f0f0f0f0fu;
+  return static_cast<int>((w * 0x0101010101010101u) >> 56);
+}
+
 // The set bits in [from, to).
 int count_bits(const uint64_t *bits, int from, int to) {
   int count = 0;
@@ -396,7 +417,7 @@ int count_bits(const uint64_t *bits, int from, int to) {
     const int hi = std::min(64, lo + (to - from));
     uint64_t word = bits[i] >> lo;
     if (hi - lo < 64) word &= (uint64_t{1} << (hi - lo)) - 1;
-    count += __builtin_popcountll(word);
+    count += popcount(word);
     from += hi - lo;
   }
   return count;
@@ -426,7 +447,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
       std::fill(bits, bits + nw, 0);
       continue;
     }
-    std::copy(moving_row(y), moving_row(y) + nw, bits);
+    for (int i = 0; i < nw; i++) bits[i] = moving_row(y)[i];
     // Dilation by m as dilations by growing steps: radius r and step
     // s <= r + 1 give radius r + s with no gap.
     for (int r = 0; r < m;) {
@@ -783,10 +804,12 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   // The interior was not filtered: its moving pixels are estimated from the
   // coarse pass, as the region's moving-block area inside it times the
   // share of that area that moves in the bands.
-  const uint64_t inside = moving_block_area(
-      label, box.x0 + left, box.x0 + right, box.y0 + top, box.y0 + bottom);
-  const uint64_t in_box =
-      moving_block_area(label, box.x0, box.x1, box.y0, box.y1);
+  const int rects[2][4] = {
+      {box.x0 + left, box.x0 + right, box.y0 + top, box.y0 + bottom},
+      {box.x0, box.x1, box.y0, box.y1}};
+  uint64_t areas[2];
+  moving_block_areas(label, rects, 2, areas);
+  const uint64_t inside = areas[0], in_box = areas[1];
   const uint64_t in_bands = in_box - inside;
   const double share =
       in_bands > 0 ? std::min(1.0, static_cast<double>(moving) / in_bands)
@@ -794,39 +817,59 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
   return moving + static_cast<uint32_t>(std::lround(share * inside));
 }
 
-uint64_t CameraMotion::moving_block_area(int label, int x0, int x1, int y0,
-                                         int y1) const {
-  if (x0 >= x1 || y0 >= y1) return 0;
+namespace {
+
+// A pixel rectangle's whole and cut blocks along x.
+struct BlockSpan {
+  int x0, x1, y0, y1;
+  int whole_begin, whole_end;
+  int cut[2], n_cut;
+  BlockSpan(int x0_, int x1_, int y0_, int y1_)
+      : x0(x0_), x1(x1_), y0(y0_), y1(y1_), n_cut(0) {
+    whole_begin = (x0 + kBlockSize - 1) / kBlockSize;
+    whole_end = x1 / kBlockSize;
+    if (x0 % kBlockSize) cut[n_cut++] = x0 / kBlockSize;
+    if (x1 % kBlockSize && (n_cut == 0 || cut[0] != (x1 - 1) / kBlockSize))
+      cut[n_cut++] = (x1 - 1) / kBlockSize;
+  }
+};
+
+int overlap(int a0, int a1, int b0, int b1) {
+  return std::max(0, std::min(a1, b1) - std::max(a0, b0));
+}
+
+}  // namespace
+
+void CameraMotion::moving_block_areas(int label, const int (*rects)[4],
+                                      int n_rects, uint64_t *areas) const {
   // Whole blocks are counted a row at a time; at most two are cut.
-  const int whole_begin = (x0 + kBlockSize - 1) / kBlockSize;
-  const int whole_end = x1 / kBlockSize;
-  int cut[2], n_cut = 0;
-  if (x0 % kBlockSize) cut[n_cut++] = x0 / kBlockSize;
-  if (x1 % kBlockSize && (n_cut == 0 || cut[0] != (x1 - 1) / kBlockSize))
-    cut[n_cut++] = (x1 - 1) / kBlockSize;
-  auto overlap = [](int a0, int a1, int b0, int b1) {
-    return std::max(0, std::min(a1, b1) - std::max(a0, b0));
-  };
-  uint64_t area = 0;
+  BlockSpan spans[2] = {BlockSpan(0, 0, 0, 0), BlockSpan(0, 0, 0, 0)};
+  for (int k = 0; k < n_rects; k++) {
+    spans[k] = BlockSpan(rects[k][0], rects[k][1], rects[k][2], rects[k][3]);
+    areas[k] = 0;
+  }
   for (size_t i = 0; i < runs_.size(); i++) {
     const Run &run = runs_[i];
     if (run_component_[i] != label) continue;
-    const int rows =
-        overlap(run.y * kBlockSize, (run.y + 1) * kBlockSize, y0, y1);
-    if (!rows) continue;
     const uint64_t *moving = moving_row(run.y);
-    const int whole = count_bits(moving, std::max(run.x0, whole_begin),
-                                 std::min(run.x1, whole_end));
-    area += static_cast<uint64_t>(whole) * kBlockSize * rows;
-    for (int k = 0; k < n_cut; k++) {
-      const int b = cut[k];
-      if (b >= run.x0 && b < run.x1 && test_bit(moving, b))
-        area += static_cast<uint64_t>(
-                    overlap(b * kBlockSize, (b + 1) * kBlockSize, x0, x1)) *
-                rows;
+    for (int k = 0; k < n_rects; k++) {
+      const BlockSpan &s = spans[k];
+      if (s.x0 >= s.x1) continue;
+      const int rows =
+          overlap(run.y * kBlockSize, (run.y + 1) * kBlockSize, s.y0, s.y1);
+      if (!rows) continue;
+      const int whole = count_bits(moving, std::max(run.x0, s.whole_begin),
+                                   std::min(run.x1, s.whole_end));
+      areas[k] += static_cast<uint64_t>(whole) * kBlockSize * rows;
+      for (int c = 0; c < s.n_cut; c++) {
+        const int b = s.cut[c];
+        if (b >= run.x0 && b < run.x1 && test_bit(moving, b))
+          areas[k] += static_cast<uint64_t>(overlap(
+                          b * kBlockSize, (b + 1) * kBlockSize, s.x0, s.x1)) *
+                      rows;
+      }
     }
   }
-  return area;
 }
 
 bool CameraMotion::measure_component(const ReldispPlane &frame,

@@ -118,9 +118,11 @@ class CameraMotion {
   uint32_t project_bands(const ReldispPlane &frame, const PixelBox &box,
                          int label, const MotionSettings &settings,
                          uint16_t gain_q8, Thresholds thresholds);
-  // The area of a component's moving blocks inside the pixel box
-  // [x0, x1) x [y0, y1).
-  uint64_t moving_block_area(int label, int x0, int x1, int y0, int y1) const;
+  // The area of a component's moving blocks inside each pixel box
+  // [x0, x1) x [y0, y1) given as {x0, x1, y0, y1} (at most two), in one
+  // walk over its runs.
+  void moving_block_areas(int label, const int (*rects)[4], int n_rects,
+                          uint64_t *areas) const;
   bool measure_component(const ReldispPlane &frame, const PixelBox &box,
                          int label, const MotionSettings &settings,
                          uint16_t gain_q8, Thresholds thresholds, uint8_t *mask,
