@@ -243,23 +243,42 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
     for (int v = 1; v < 256; v++) r[v] = ((1u << 26) + v / 2) / v;
     return r;
   }();
-  std::array<uint32_t, kRatioBins> ratios{};
-  uint32_t bright = 0, sampled = 0;
+  auto bin_value = [](uint8_t level, uint8_t reference) {
+    return level * kReciprocal[reference] + (1u << 15);  // bin + 512 << 16
+  };
+  // Most frames keep their brightness.  Counting the ratios below and above
+  // the bins that round to a gain of 1 (511-513, see below) settles that
+  // without the histogram.
+  uint32_t bright = 0, sampled = 0, below = 0, above = 0;
   for (int y = 0; y < height_; y += 2 * step) {
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
     const uint8_t *b = reference_data_ + y * reference_stride_;
     for (int x = 0; x < width_; x++) {
-      sampled++;
-      if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
-      const int bin =
-          static_cast<int>((a[x] * kReciprocal[b[x]] + (1u << 15)) >> 16) - 512;
-      ratios[std::clamp(bin, 0, kRatioBins - 1)]++;
-      bright++;
+      const uint32_t usable =
+          (b[x] >= kGainMinimumLevel) & (b[x] <= 250) & (a[x] <= 250);
+      const uint32_t v = bin_value(a[x], b[x]);
+      bright += usable;
+      below += usable & (v < (1023u << 16));   // bin <= 510
+      above += usable & (v >= (1026u << 16));  // bin >= 514
     }
+    sampled += width_;
   }
   NoiseEstimate e;
   e.gain = 1.0;
-  if (bright >= sampled / 2) {
+  // The median bin is then 511, 512 or 513: a ratio within 1.5/1024 of 1,
+  // inside kNegligibleGainChange.
+  const bool unchanged = 2 * below < bright && 2 * above <= bright;
+  if (bright >= sampled / 2 && !unchanged) {
+    std::array<uint32_t, kRatioBins> ratios{};
+    for (int y = 0; y < height_; y += 2 * step) {
+      const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
+      const uint8_t *b = reference_data_ + y * reference_stride_;
+      for (int x = 0; x < width_; x++) {
+        if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
+        const int bin = static_cast<int>(bin_value(a[x], b[x]) >> 16) - 512;
+        ratios[std::clamp(bin, 0, kRatioBins - 1)]++;
+      }
+    }
     // A histogram of whole bins: level k stands for [k - 0.5, k + 0.5).
     e.gain =
         0.5 + (histogram_median(ratios.data(), kRatioBins, 0, bright, false)) /
