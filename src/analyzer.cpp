@@ -351,6 +351,8 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
   } else {
     result->state = RELDISP_FRAME_ANALYSED;
     const reldisp::MotionSettings settings = motion_settings(a->params);
+    for (int c = 0; c < 2; c++)
+      a->cameras[c].prefetch_noise_samples(*frames[c]);
     for (int c = 0; c < 2; c++) {
       // Analysing also makes the frame the camera's next reference.
       a->cameras[c].analyse(*frames[c], settings, borrow, result->cameras[c],

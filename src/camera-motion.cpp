@@ -226,11 +226,29 @@ double histogram_median(const uint32_t *histogram, int n, int first,
 
 }  // namespace
 
+int CameraMotion::noise_sample_step() const {
+  const int64_t pixels = static_cast<int64_t>(width_) * height_;
+  return static_cast<int>(
+      std::clamp<int64_t>(pixels / kNoiseSampleTargetPixels, 1, height_));
+}
+
+void CameraMotion::prefetch_noise_samples(const ReldispPlane &frame) const {
+  if (!have_reference_ || frame.width != width_ || frame.height != height_)
+    return;
+  const int step = noise_sample_step();
+  for (int y = 0; y < height_; y += step) {
+    const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
+    const uint8_t *b = reference_data_ + y * reference_stride_;
+    for (int x = 0; x < width_; x += 64) {
+      __builtin_prefetch(a + x);
+      __builtin_prefetch(b + x);
+    }
+  }
+}
+
 CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
     const ReldispPlane &frame) const {
-  const int64_t pixels = static_cast<int64_t>(width_) * height_;
-  const int step = static_cast<int>(
-      std::clamp<int64_t>(pixels / kNoiseSampleTargetPixels, 1, height_));
+  const int step = noise_sample_step();
 
   // The global gain between the frames (auto-exposure, flicker): the median
   // ratio of the pixels bright enough to show it.  Moving pixels are a

@@ -70,6 +70,10 @@ class CameraMotion {
   // std::bad_alloc.
   void own_reference();
 
+  // Asks for the rows the noise estimate of analyse(frame) reads, so that
+  // they load while other work goes on.
+  void prefetch_noise_samples(const ReldispPlane &frame) const;
+
  private:
   struct NoiseEstimate {
     double gain;       // current / reference brightness
@@ -96,6 +100,7 @@ class CameraMotion {
   };
 
   void prepare_kernel(double sigma);
+  int noise_sample_step() const;  // rows
   NoiseEstimate estimate_noise(const ReldispPlane &frame) const;
   double automatic_threshold(double noise_sigma, double noise_factor) const;
   // copy: the frame is copied into next_reference_ on the way.
