@@ -845,7 +845,13 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
       {box.x0 + left, box.x0 + right, box.y0 + top, box.y0 + bottom},
       {box.x0, box.x1, box.y0, box.y1}};
   uint64_t areas[2];
-  moving_block_areas(label, rects, 2, areas);
+  if (box.shared) {
+    moving_block_areas(label, rects, 2, areas);
+  } else {
+    // No other region's blocks lie in a box nothing else overlaps.
+    areas[0] = moving_block_area(rects[0]);
+    areas[1] = moving_block_area(rects[1]);
+  }
   const uint64_t inside = areas[0], in_box = areas[1];
   const uint64_t in_bands = in_box - inside;
   const double share =
@@ -876,6 +882,28 @@ int overlap(int a0, int a1, int b0, int b1) {
 }
 
 }  // namespace
+
+uint64_t CameraMotion::moving_block_area(const int (&rect)[4]) const {
+  const BlockSpan s(rect[0], rect[1], rect[2], rect[3]);
+  if (s.x0 >= s.x1 || s.y0 >= s.y1) return 0;
+  uint64_t area = 0;
+  for (int by = s.y0 / kBlockSize; by <= (s.y1 - 1) / kBlockSize; by++) {
+    const int rows =
+        overlap(by * kBlockSize, (by + 1) * kBlockSize, s.y0, s.y1);
+    const uint64_t *moving = moving_row(by);
+    area +=
+        static_cast<uint64_t>(count_bits(moving, s.whole_begin, s.whole_end)) *
+        kBlockSize * rows;
+    for (int c = 0; c < s.n_cut; c++) {
+      const int b = s.cut[c];
+      if (test_bit(moving, b))
+        area += static_cast<uint64_t>(
+                    overlap(b * kBlockSize, (b + 1) * kBlockSize, s.x0, s.x1)) *
+                rows;
+    }
+  }
+  return area;
+}
 
 void CameraMotion::moving_block_areas(int label, const int (*rects)[4],
                                       int n_rects, uint64_t *areas) const {

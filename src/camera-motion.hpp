@@ -128,6 +128,8 @@ class CameraMotion {
   // walk over its runs.
   void moving_block_areas(int label, const int (*rects)[4], int n_rects,
                           uint64_t *areas) const;
+  // The same for every region's moving blocks in one box.
+  uint64_t moving_block_area(const int (&rect)[4]) const;
   bool measure_component(const ReldispPlane &frame, const PixelBox &box,
                          int label, const MotionSettings &settings,
                          uint16_t gain_q8, Thresholds thresholds, uint8_t *mask,
