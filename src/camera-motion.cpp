@@ -498,20 +498,13 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   grown_bits_.resize(grid_words);
   for (int r = 0; r < m;) {
     const int step = std::min(r + 1, m - r);
-    std::copy(row_bits_.begin(), row_bits_.end(), grown_bits_.begin());
-    for (int y = 0; y < by; y++) {
-      uint64_t *out = row_bits_.data() + static_cast<size_t>(y) * nw;
-      if (y >= step) {
-        const uint64_t *above =
-            grown_bits_.data() + static_cast<size_t>(y - step) * nw;
-        for (int i = 0; i < nw; i++) out[i] |= above[i];
-      }
-      if (y + step < by) {
-        const uint64_t *below =
-            grown_bits_.data() + static_cast<size_t>(y + step) * nw;
-        for (int i = 0; i < nw; i++) out[i] |= below[i];
-      }
-    }
+    // Row y + step lies step * nw words on: the grid as one array.
+    const size_t shift = std::min(grid_words, static_cast<size_t>(step) * nw);
+    uint64_t *out = row_bits_.data();
+    const uint64_t *in = grown_bits_.data();
+    std::copy(out, out + grid_words, grown_bits_.data());
+    for (size_t k = shift; k < grid_words; k++) out[k] |= in[k - shift];
+    for (size_t k = 0; k + shift < grid_words; k++) out[k] |= in[k + shift];
     r += step;
   }
 
