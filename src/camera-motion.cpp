@@ -767,15 +767,21 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
                   column_mass, row_count, row_mass);
       return;
     }
+    // Row masses are added up in integers, and made floats once.
+    uint32_t *row_mass32 = nullptr;
     if (row_count) {
       std::fill(row_count, row_count + (y1 - y0), 0);
-      std::fill(row_mass, row_mass + (y1 - y0), 0.0f);
+      band_row_mass32_.assign(y1 - y0, 0);
+      row_mass32 = band_row_mass32_.data();
     }
     for (int x = x0; x < x1; x += kernels::kStripWidth)
       kernels::project_strip(strip, box.x0 + x,
                              std::min(kernels::kStripWidth, x1 - x),
                              box.y0 + y0, box.y0 + y1, column_count + (x - x0),
-                             column_mass + (x - x0), row_count, row_mass);
+                             column_mass + (x - x0), row_count, row_mass32);
+    if (row_count)
+      for (int y = 0; y < y1 - y0; y++)
+        row_mass[y] = static_cast<float>(row_mass32[y]);
   };
 
   // Strips of columns from the left until the left-most moving column is

@@ -193,6 +193,7 @@ class CameraMotion {
   std::vector<uint16_t> column_count16_;
   std::vector<uint16_t> band_count16_;  // column sums of row bands, unused
   std::vector<uint32_t> band_mass32_;
+  std::vector<uint32_t> band_row_mass32_;
   std::vector<uint32_t> column_mass32_;
   std::vector<int32_t> column_count_;
   std::vector<float> column_mass_;

@@ -368,7 +368,7 @@ void strip_difference_row(const StripInput &in, int first, int count, int y,
 uint32_t project_strip_rows(const StripInput &in, int x0, int n, int y0, int y1,
                             uint16_t *__restrict column_count,
                             uint32_t *__restrict column_mass,
-                            int32_t *row_count, float *row_mass) {
+                            int32_t *row_count, uint32_t *row_mass) {
   const int r = in.radius, taps = 2 * r + 1;
   uint8_t raw[kMaxTaps][kStripWidth + kMaxTaps];
   uint16_t filtered[kMaxTaps][kStripWidth];
@@ -400,7 +400,7 @@ uint32_t project_strip_rows(const StripInput &in, int x0, int n, int y0, int y1,
     }
     if (row_count) {
       row_count[y - y0] += static_cast<int32_t>(count);
-      row_mass[y - y0] += static_cast<float>(mass);
+      row_mass[y - y0] += mass;
     }
     moving += count;
   }
@@ -438,7 +438,7 @@ template <int R>
 uint32_t project_strip_fixed(const StripInput &in, int x0, int n, int y0,
                              int y1, uint16_t *__restrict column_count,
                              uint32_t *__restrict column_mass,
-                             int32_t *row_count, float *row_mass) {
+                             int32_t *row_count, uint32_t *row_mass) {
   constexpr int kTaps = 2 * R + 1;
   static_assert(kStripWidth + 2 * R <= 32, "one 32-byte load per row");
   __m256i wh[R + 1], wv[R + 1];
@@ -519,8 +519,7 @@ uint32_t project_strip_fixed(const StripInput &in, int x0, int n, int y0,
       s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0x4e));
       s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xb1));
       row_count[y - y0] += static_cast<int32_t>(count);
-      row_mass[y - y0] +=
-          static_cast<float>(static_cast<uint32_t>(_mm_cvtsi128_si32(s)));
+      row_mass[y - y0] += static_cast<uint32_t>(_mm_cvtsi128_si32(s));
     }
   }
   alignas(32) uint16_t count_lanes[16];
@@ -542,7 +541,7 @@ uint32_t project_strip_fixed(const StripInput &in, int x0, int n, int y0,
 uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
                        uint16_t *__restrict column_count,
                        uint32_t *__restrict column_mass, int32_t *row_count,
-                       float *row_mass) {
+                       uint32_t *row_mass) {
 #if defined(__AVX2__)
   uint32_t moving = 0;
   if (with_fixed_radius(2 * in.radius + 1, [&](auto r) {

@@ -25,7 +25,7 @@ namespace kernels {
                                 uint16_t *, uint32_t *, uint32_t *,            \
                                 uint16_t *);                                   \
   uint32_t project_strip(const StripInput &, int, int, int, int, uint16_t *,   \
-                         uint32_t *, int32_t *, float *);                      \
+                         uint32_t *, int32_t *, uint32_t *);                   \
   }
 
 RELDISP_DECLARE_VARIANT(baseline)
@@ -96,7 +96,7 @@ int filter_column_and_project(const uint16_t *const *rows,
 
 uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
                        uint16_t *column_count, uint32_t *column_mass,
-                       int32_t *row_count, float *row_mass) {
+                       int32_t *row_count, uint32_t *row_mass) {
   return RELDISP_DISPATCH(project_strip(in, x0, n, y0, y1, column_count,
                                         column_mass, row_count, row_mass));
 }

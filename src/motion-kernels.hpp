@@ -94,7 +94,7 @@ struct StripInput {
 // pixels.
 uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
                        uint16_t *column_count, uint32_t *column_mass,
-                       int32_t *row_count, float *row_mass);
+                       int32_t *row_count, uint32_t *row_mass);
 
 }  // namespace kernels
 }  // namespace reldisp

@@ -21,7 +21,7 @@ namespace reldisp {
 namespace kernels {
 namespace baseline {
 uint32_t project_strip(const StripInput &, int, int, int, int, uint16_t *,
-                       uint32_t *, int32_t *, float *);
+                       uint32_t *, int32_t *, uint32_t *);
 bool moving_blocks(const uint8_t *, ptrdiff_t, const uint8_t *, ptrdiff_t,
                    uint8_t *, ptrdiff_t, int, uint16_t, uint32_t, uint32_t,
                    uint64_t *, int);
@@ -37,7 +37,7 @@ struct Projection {
   std::vector<uint16_t> column_count;
   std::vector<uint32_t> column_mass;
   std::vector<int32_t> row_count;
-  std::vector<float> row_mass;
+  std::vector<uint32_t> row_mass;
   uint32_t moving = 0;
 };
 
@@ -63,7 +63,7 @@ Projection reference(const StripInput &in, int x0, int n, int y0, int y1) {
   p.column_count.assign(n, 0);
   p.column_mass.assign(n, 0);
   p.row_count.assign(y1 - y0, 0);
-  p.row_mass.assign(y1 - y0, 0.0f);
+  p.row_mass.assign(y1 - y0, 0);
   for (int y = y0; y < y1; y++)
     for (int i = 0; i < n; i++) {
       int v = 0;
@@ -89,14 +89,14 @@ Projection run(Kernel kernel, const StripInput &in, int x0, int n, int y0,
   p.column_count.assign(n, 3);
   p.column_mass.assign(n, 5);
   p.row_count.assign(y1 - y0, 7);
-  p.row_mass.assign(y1 - y0, 11.0f);
+  p.row_mass.assign(y1 - y0, 11);
   p.moving =
       kernel(in, x0, n, y0, y1, p.column_count.data(), p.column_mass.data(),
              p.row_count.data(), p.row_mass.data());
   for (auto &c : p.column_count) c -= 3;
   for (auto &m : p.column_mass) m -= 5;
   for (auto &c : p.row_count) c -= 7;
-  for (auto &m : p.row_mass) m -= 11.0f;
+  for (auto &m : p.row_mass) m -= 11;
   return p;
 }
 
@@ -108,7 +108,7 @@ void expect_equal(const Projection &got, const Projection &want) {
   }
   for (size_t i = 0; i < want.row_count.size(); i++) {
     g_assert_cmpint(got.row_count[i], ==, want.row_count[i]);
-    g_assert_cmpfloat(got.row_mass[i], ==, want.row_mass[i]);
+    g_assert_cmpuint(got.row_mass[i], ==, want.row_mass[i]);
   }
 }
 
