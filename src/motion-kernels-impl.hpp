@@ -81,8 +81,9 @@ bool moving_blocks_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
     // block i, so eight blocks' flags come out of one comparison.  Whole
     // rows in turn are two streams the hardware prefetcher follows;
     // walking the four rows together was slower.  kChunk pixels at a time
-    // keep the pair sums in a small buffer.
-    constexpr int kChunk = 1024;
+    // keep the pair sums in a small buffer; a chunk of 1024 made 1080p rows
+    // two pieces each and ran at half the speed.
+    constexpr int kChunk = 4096;
     __m256i pairs[kChunk / 32];
     const __m256i ones8 = _mm256_set1_epi8(1);
     const __m256i ones16 = _mm256_set1_epi16(1);
@@ -94,6 +95,17 @@ bool moving_blocks_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
         const uint8_t *c = cur + k * cur_stride + x0;
         const uint8_t *r = ref + k * ref_stride + x0;
         uint8_t *o = kCopy ? copy + k * copy_stride + x0 : nullptr;
+        // The same row of the next row of blocks: frames too large for the
+        // cache come from memory, and the hardware prefetcher does not look
+        // that far ahead (1080p ran at half the speed without this).
+        const uint8_t *c_next = c + rows * cur_stride;
+        const uint8_t *r_next = r + rows * ref_stride;
+        for (int j = 0; j < n; j += 2) {
+          _mm_prefetch(reinterpret_cast<const char *>(c_next + 32 * j),
+                       _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char *>(r_next + 32 * j),
+                       _MM_HINT_T0);
+        }
         if (k == 0) {
           for (int j = 0; j < n; j++)
             pairs[j] = pair_sums<kCopy>(c, r, o, j, ones8);
