@@ -81,8 +81,8 @@ bool moving_blocks_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
     // block i, so eight blocks' flags come out of one comparison.  Whole
     // rows in turn are two streams the hardware prefetcher follows;
     // walking the four rows together was slower.  kChunk pixels at a time
-    // keep the pair sums in a small buffer; a chunk of 1024 made 1080p rows
-    // two pieces each and ran at half the speed.
+    // keep the pair sums in a small buffer; rows split in two (chunks of
+    // 1024 at 1080p) were much slower (docs/performance.md).
     constexpr int kChunk = 4096;
     __m256i pairs[kChunk / 32];
     const __m256i ones8 = _mm256_set1_epi8(1);
@@ -97,7 +97,7 @@ bool moving_blocks_rows(const uint8_t *__restrict cur, ptrdiff_t cur_stride,
         uint8_t *o = kCopy ? copy + k * copy_stride + x0 : nullptr;
         // The same row of the next row of blocks: frames too large for the
         // cache come from memory, and the hardware prefetcher does not look
-        // that far ahead (1080p ran at half the speed without this).
+        // that far ahead.
         const uint8_t *c_next = c + rows * cur_stride;
         const uint8_t *r_next = r + rows * ref_stride;
         for (int j = 0; j < n; j += 2) {
