@@ -861,6 +861,9 @@ uint32_t CameraMotion::project_bands(const ReldispPlane &frame,
 
 namespace {
 
+// Words in a row of the block grid at the largest frame side.
+constexpr int kMaxGridWords = (RELDISP_MAX_FRAME_SIDE / kBlockSize + 63) / 64;
+
 // A pixel rectangle's whole and cut blocks along x.
 struct BlockSpan {
   int x0, x1, y0, y1;
@@ -885,14 +888,27 @@ int overlap(int a0, int a1, int b0, int b1) {
 uint64_t CameraMotion::moving_block_area(const int (&rect)[4]) const {
   const BlockSpan s(rect[0], rect[1], rect[2], rect[3]);
   if (s.x0 >= s.x1 || s.y0 >= s.y1) return 0;
+  // The whole blocks' columns as a mask, the same for every row.
+  const int first_word = s.whole_begin / 64;
+  const int end_word = std::max(first_word, (s.whole_end + 63) / 64);
+  uint64_t masks[kMaxGridWords];
+  for (int i = first_word; i < end_word; i++) {
+    const int lo = std::max(s.whole_begin - 64 * i, 0);
+    const int hi = std::min(s.whole_end - 64 * i, 64);
+    masks[i - first_word] =
+        hi <= lo ? 0
+                 : (hi - lo == 64 ? ~uint64_t{0}
+                                  : ((uint64_t{1} << (hi - lo)) - 1) << lo);
+  }
   uint64_t area = 0;
   for (int by = s.y0 / kBlockSize; by <= (s.y1 - 1) / kBlockSize; by++) {
     const int rows =
         overlap(by * kBlockSize, (by + 1) * kBlockSize, s.y0, s.y1);
     const uint64_t *moving = moving_row(by);
-    area +=
-        static_cast<uint64_t>(count_bits(moving, s.whole_begin, s.whole_end)) *
-        kBlockSize * rows;
+    int whole = 0;
+    for (int i = first_word; i < end_word; i++)
+      whole += popcount(moving[i] & masks[i - first_word]);
+    area += static_cast<uint64_t>(whole) * kBlockSize * rows;
     for (int c = 0; c < s.n_cut; c++) {
       const int b = s.cut[c];
       if (test_bit(moving, b))
