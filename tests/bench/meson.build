@@ -29,3 +29,8 @@ executable('noise-probe',
   files('noise-probe.cpp'),
   dependencies : [reldisp_core_dep, synthetic_dep],
 )
+
+executable('region-dump',
+  files('region-dump.cpp'),
+  dependencies : [reldisp_core_dep],
+)
