@@ -125,27 +125,29 @@ void CameraMotion::reset() {
   height_ = 0;
 }
 
+void CameraMotion::set_reference(const uint8_t *data, ptrdiff_t stride,
+                                 bool borrowed) {
+  reference_data_ = data;
+  reference_stride_ = stride;
+  reference_borrowed_ = borrowed;
+  have_reference_ = true;
+}
+
 void CameraMotion::store_reference(const ReldispPlane &frame, bool borrow) {
+  have_reference_ = false;  // until it is stored
   width_ = frame.width;
   height_ = frame.height;
-  have_reference_ = true;
-  reference_borrowed_ = borrow;
   if (borrow) {
-    reference_data_ = frame.data;
-    reference_stride_ = frame.stride;
+    set_reference(frame.data, frame.stride, true);
     return;
   }
-  const size_t size = static_cast<size_t>(frame.width) * frame.height;
-  have_reference_ = false;  // until the copy below is made
-  reference_.resize(size);
+  reference_.resize(static_cast<size_t>(frame.width) * frame.height);
   for (int y = 0; y < frame.height; y++) {
     std::memcpy(reference_.data() + static_cast<size_t>(y) * frame.width,
                 frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
                 frame.width);
   }
-  reference_data_ = reference_.data();
-  reference_stride_ = frame.width;
-  have_reference_ = true;
+  set_reference(reference_.data(), frame.width, false);
 }
 
 void CameraMotion::own_reference() {
@@ -261,6 +263,11 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
     for (int v = 1; v < 256; v++) r[v] = ((1u << 26) + v / 2) / v;
     return r;
   }();
+  auto usable = [](uint8_t level, uint8_t reference) {
+    // & rather than &&: no branch in the counting loop below.
+    return (reference >= kGainMinimumLevel) & (reference <= 250) &
+           (level <= 250);
+  };
   auto bin_value = [](uint8_t level, uint8_t reference) {
     return level * kReciprocal[reference] + (1u << 15);  // bin + 512 << 16
   };
@@ -272,12 +279,11 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
     const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
     const uint8_t *b = reference_data_ + y * reference_stride_;
     for (int x = 0; x < width_; x++) {
-      const uint32_t usable =
-          (b[x] >= kGainMinimumLevel) & (b[x] <= 250) & (a[x] <= 250);
+      const uint32_t counted = usable(a[x], b[x]);
       const uint32_t v = bin_value(a[x], b[x]);
-      bright += usable;
-      below += usable & (v < (1023u << 16));   // bin <= 510
-      above += usable & (v >= (1026u << 16));  // bin >= 514
+      bright += counted;
+      below += counted & (v < (1023u << 16));   // bin <= 510
+      above += counted & (v >= (1026u << 16));  // bin >= 514
     }
     sampled += width_;
   }
@@ -292,7 +298,7 @@ CameraMotion::NoiseEstimate CameraMotion::estimate_noise(
       const uint8_t *a = frame.data + static_cast<ptrdiff_t>(y) * frame.stride;
       const uint8_t *b = reference_data_ + y * reference_stride_;
       for (int x = 0; x < width_; x++) {
-        if (b[x] < kGainMinimumLevel || b[x] > 250 || a[x] > 250) continue;
+        if (!usable(a[x], b[x])) continue;
         const int bin = static_cast<int>(bin_value(a[x], b[x]) >> 16) - 512;
         ratios[std::clamp(bin, 0, kRatioBins - 1)]++;
       }
@@ -521,9 +527,7 @@ void CameraMotion::find_components(int merge_blocks, bool single_region) {
   for (int y = 0; y < by; y++) {
     const size_t row_begin = runs_.size();
     const uint64_t *g = row_bits_.data() + static_cast<size_t>(y) * nw;
-    bool any = false;
-    for (int i = 0; i < nw; i++) any |= g[i] != 0;
-    int x = any ? next_bit(g, nw, 0, true) : bx;
+    int x = next_bit(g, nw, 0, true);
     while (x < bx) {
       const int start = x;
       x = std::min(bx, next_bit(g, nw, start, false));
@@ -877,10 +881,25 @@ struct BlockSpan {
     if (x1 % kBlockSize && (n_cut == 0 || cut[0] != (x1 - 1) / kBlockSize))
       cut[n_cut++] = (x1 - 1) / kBlockSize;
   }
+  // The area of the cut blocks in [bx0, bx1) that move, in rows rows.
+  uint64_t cut_area(const uint64_t *moving, int bx0, int bx1, int rows) const;
 };
 
 int overlap(int a0, int a1, int b0, int b1) {
   return std::max(0, std::min(a1, b1) - std::max(a0, b0));
+}
+
+uint64_t BlockSpan::cut_area(const uint64_t *moving, int bx0, int bx1,
+                             int rows) const {
+  uint64_t area = 0;
+  for (int c = 0; c < n_cut; c++) {
+    const int b = cut[c];
+    if (b >= bx0 && b < bx1 && test_bit(moving, b))
+      area += static_cast<uint64_t>(
+                  overlap(b * kBlockSize, (b + 1) * kBlockSize, x0, x1)) *
+              rows;
+  }
+  return area;
 }
 
 }  // namespace
@@ -908,14 +927,8 @@ uint64_t CameraMotion::moving_block_area(const int (&rect)[4]) const {
     int whole = 0;
     for (int i = first_word; i < end_word; i++)
       whole += popcount(moving[i] & masks[i - first_word]);
-    area += static_cast<uint64_t>(whole) * kBlockSize * rows;
-    for (int c = 0; c < s.n_cut; c++) {
-      const int b = s.cut[c];
-      if (test_bit(moving, b))
-        area += static_cast<uint64_t>(
-                    overlap(b * kBlockSize, (b + 1) * kBlockSize, s.x0, s.x1)) *
-                rows;
-    }
+    area += static_cast<uint64_t>(whole) * kBlockSize * rows +
+            s.cut_area(moving, 0, blocks_x_, rows);
   }
   return area;
 }
@@ -940,14 +953,8 @@ void CameraMotion::moving_block_areas(int label, const int (*rects)[4],
       if (!rows) continue;
       const int whole = count_bits(moving, std::max(run.x0, s.whole_begin),
                                    std::min(run.x1, s.whole_end));
-      areas[k] += static_cast<uint64_t>(whole) * kBlockSize * rows;
-      for (int c = 0; c < s.n_cut; c++) {
-        const int b = s.cut[c];
-        if (b >= run.x0 && b < run.x1 && test_bit(moving, b))
-          areas[k] += static_cast<uint64_t>(overlap(
-                          b * kBlockSize, (b + 1) * kBlockSize, s.x0, s.x1)) *
-                      rows;
-      }
+      areas[k] += static_cast<uint64_t>(whole) * kBlockSize * rows +
+                  s.cut_area(moving, run.x0, run.x1, rows);
     }
   }
 }
@@ -1118,16 +1125,12 @@ void CameraMotion::analyse(const ReldispPlane &frame,
             [](const ReldispRegion &a, const ReldispRegion &b) {
               return a.x0 < b.x0;
             });
-  reference_borrowed_ = borrow;
   if (borrow) {
-    reference_data_ = frame.data;
-    reference_stride_ = frame.stride;
+    set_reference(frame.data, frame.stride, true);
   } else {
     std::swap(reference_, next_reference_);
-    reference_data_ = reference_.data();
-    reference_stride_ = w;
+    set_reference(reference_.data(), w, false);
   }
-  have_reference_ = true;
 
   std::memset(&out, 0, sizeof(out));
   out.threshold = threshold;

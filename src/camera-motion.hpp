@@ -100,6 +100,8 @@ class CameraMotion {
   };
 
   void prepare_kernel(double sigma);
+  // The reference is data (the caller's when borrowed, else reference_).
+  void set_reference(const uint8_t *data, ptrdiff_t stride, bool borrowed);
   int noise_sample_step() const;  // rows
   NoiseEstimate estimate_noise(const ReldispPlane &frame) const;
   double automatic_threshold(double noise_sigma, double noise_factor) const;
