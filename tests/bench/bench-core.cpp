@@ -97,43 +97,39 @@ struct Figures {
 void run_size(int width, int height, int reps, int pairs, bool only_core) {
   const int frames = 16;
   const Sequence seq = render_sequence(width, height, frames);
-  // As the element runs it: the frames stay where the caller has them.
-  ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
-  reldisp_analyzer_set_frame_keeping(analyzer, RELDISP_FRAMES_KEPT_BY_CALLER);
   Naive naive;
   std::vector<uint8_t> copy_left(static_cast<size_t>(width) * height);
   std::vector<uint8_t> copy_right(copy_left.size());
   volatile uint8_t sink = 0;
   ReldispResult result;
-  int64_t timestamp = 0;
 
-  auto core = [&](int i) {
-    const auto &l = seq.left[i % frames], &r = seq.right[i % frames];
+  // One stereo pair into an analyzer that keeps its own clock.
+  struct Timed {
+    ReldispAnalyzer *analyzer;
+    int64_t timestamp;
+  };
+  auto process = [&](Timed &t, const synthetic::Image &l,
+                     const synthetic::Image &r) {
     const ReldispPlane pl{l.pixels.data(), width, height, l.stride};
     const ReldispPlane pr{r.pixels.data(), width, height, r.stride};
-    reldisp_analyzer_process(analyzer, &pl, &pr, timestamp += 33333333,
+    reldisp_analyzer_process(t.analyzer, &pl, &pr, t.timestamp += 33333333,
                              &result);
   };
-  ReldispAnalyzer *copying_analyzer = reldisp_analyzer_new(nullptr, nullptr);
-  int64_t copying_timestamp = 0;
-  auto copying = [&](int i) {
-    const auto &l = seq.left[i % frames], &r = seq.right[i % frames];
-    const ReldispPlane pl{l.pixels.data(), width, height, l.stride};
-    const ReldispPlane pr{r.pixels.data(), width, height, r.stride};
-    reldisp_analyzer_process(copying_analyzer, &pl, &pr,
-                             copying_timestamp += 33333333, &result);
-  };
-  ReldispAnalyzer *still_analyzer = reldisp_analyzer_new(nullptr, nullptr);
-  reldisp_analyzer_set_frame_keeping(still_analyzer,
+  // As the element runs it: the frames stay where the caller has them.
+  Timed kept{reldisp_analyzer_new(nullptr, nullptr), 0};
+  reldisp_analyzer_set_frame_keeping(kept.analyzer,
                                      RELDISP_FRAMES_KEPT_BY_CALLER);
-  int64_t still_timestamp = 0;
-  auto still = [&](int) {
-    const auto &l = seq.left[0], &r = seq.right[0];
-    const ReldispPlane pl{l.pixels.data(), width, height, l.stride};
-    const ReldispPlane pr{r.pixels.data(), width, height, r.stride};
-    reldisp_analyzer_process(still_analyzer, &pl, &pr,
-                             still_timestamp += 33333333, &result);
+  Timed copied{reldisp_analyzer_new(nullptr, nullptr), 0};
+  Timed still_kept{reldisp_analyzer_new(nullptr, nullptr), 0};
+  reldisp_analyzer_set_frame_keeping(still_kept.analyzer,
+                                     RELDISP_FRAMES_KEPT_BY_CALLER);
+  auto core = [&](int i) {
+    process(kept, seq.left[i % frames], seq.right[i % frames]);
   };
+  auto copying = [&](int i) {
+    process(copied, seq.left[i % frames], seq.right[i % frames]);
+  };
+  auto still = [&](int) { process(still_kept, seq.left[0], seq.right[0]); };
   auto opencv = [&](int i) {
     naive.camera(seq.left[(i + frames - 1) % frames], seq.left[i % frames]);
     naive.camera(seq.right[(i + frames - 1) % frames], seq.right[i % frames]);
@@ -165,9 +161,9 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
       figures[m].per_pair_ms.push_back(ms / pairs);
     }
   }
-  reldisp_analyzer_free(analyzer);
-  reldisp_analyzer_free(still_analyzer);
-  reldisp_analyzer_free(copying_analyzer);
+  reldisp_analyzer_free(kept.analyzer);
+  reldisp_analyzer_free(still_kept.analyzer);
+  reldisp_analyzer_free(copied.analyzer);
   figures.resize(n_methods);
 
   std::printf("\n%dx%d GRAY8, %d repetitions of %d stereo pairs\n", width,
