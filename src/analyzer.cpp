@@ -603,14 +603,18 @@ ReldispStatus reldisp_analyzer_set_frame_keeping(ReldispAnalyzer *analyzer,
                 "unknown frame keeping " + std::to_string(keeping));
   analyzer->last_error.clear();
   if (keeping == analyzer->keeping) return RELDISP_OK;
+  if (keeping == RELDISP_FRAMES_COPIED) {
+    // The caller may let its frames go once this returns: only once they
+    // are copied does the keeping change.
+    const ReldispStatus status = guarded(analyzer, [&] {
+      for (reldisp::CameraMotion &camera : analyzer->cameras)
+        camera.own_reference();
+      return RELDISP_OK;
+    });
+    if (status != RELDISP_OK) return status;
+  }
   analyzer->keeping = keeping;
-  if (keeping == RELDISP_FRAMES_KEPT_BY_CALLER) return RELDISP_OK;
-  // From now on the caller may let its frames go.
-  return guarded(analyzer, [&] {
-    for (reldisp::CameraMotion &camera : analyzer->cameras)
-      camera.own_reference();
-    return RELDISP_OK;
-  });
+  return RELDISP_OK;
 }
 
 ReldispFrameKeeping reldisp_analyzer_get_frame_keeping(

@@ -37,8 +37,8 @@ namespace {
 
 #if defined(__AVX2__)
 // GCC folds each load into both subtractions that use it, so every vector
-// is read twice; the coarse pass is bound by its loads, and read once it
-// ran a quarter faster.
+// is read twice; the coarse pass is bound by its loads (read once, the
+// whole core ran about 10 % faster, docs/performance.md).
 inline void keep_in_registers(__m256i &a, __m256i &b) {
 #if defined(__GNUC__)
   __asm__("" : "+x"(a), "+x"(b));

@@ -311,8 +311,8 @@ typedef enum
 } ReldispFrameKeeping;
 
 /* Takes effect from the next frame.  Back to RELDISP_FRAMES_COPIED, the
- * frames held are copied at once (RELDISP_ERROR_NO_MEMORY if that fails;
- * the caller must then keep them or reset the analyzer). */
+ * frames held are copied at once; if that fails (RELDISP_ERROR_NO_MEMORY)
+ * the keeping stays RELDISP_FRAMES_KEPT_BY_CALLER. */
 RELDISP_CORE_API ReldispStatus reldisp_analyzer_set_frame_keeping
     (ReldispAnalyzer * analyzer, ReldispFrameKeeping keeping);
 
