@@ -40,10 +40,15 @@ api_version = '1.0'
 lib_version = '0.1.0'
 lib_soversion = '0'
 plugins_install_dir = get_option('libdir') / 'gstreamer-' + api_version
-top_incdir = include_directories('.')
 pkgconfig = import('pkgconfig')
 
+gst_dep = dependency('gstreamer-1.0', version : gst_req)
+gst_base_dep = dependency('gstreamer-base-1.0', version : gst_req)
+gst_video_dep = dependency('gstreamer-video-1.0', version : gst_req)
+gst_libs_incdir = include_directories('gst-libs')
+
 subdir('src')
+subdir('gst-libs/gst/reldisp')
 subdir('gst')
 subdir('tests/common')
 if get_option('examples').allowed()
