@@ -491,11 +491,13 @@ void ObjectTracker::update(const ReldispParams &params, int width,
                                }),
                 tracks_.end());
 
-  // The vertical offset from every valid object's edges clear of a border.
+  // The vertical offset from every paired object's edges clear of a
+  // border, valid or not: an offset beyond vertical_tolerance makes every
+  // object invalid, and that is when the estimate is needed.
   vertical_offsets_.resize(kVerticalWindow);
   for (uint32_t k = 0; k < n_objects; k++) {
     const ReldispObject &o = objects[k];
-    if (!o.valid) continue;
+    if (o.left.brightness_change || o.right.brightness_change) continue;
     const ReldispCameraMotion &l = o.left, &r = o.right;
     auto add = [this](double v) {
       vertical_offsets_[vertical_next_] = v;

@@ -7,12 +7,24 @@ subdir('bench')
 subdir('fuzz')
 
 # Element tests are isolated: no system registry, a registry file per test,
-# only this build's plugin and GStreamer's own plugin folder (videotestsrc,
-# videoconvert, ...).
+# this build's plugin and a private folder that links only the system
+# plugins the tests use (GStreamer's own, from gstreamer, -base and -good),
+# so that whatever else is installed is never loaded into a test.
 gst_system_plugins = gst_dep.get_variable(pkgconfig : 'pluginsdir')
+test_plugins = ['coreelements', 'coretracers', 'app', 'videotestsrc',
+  'videoconvertscale', 'videorate', 'videocrop', 'jpeg', 'avi', 'playback',
+  'typefindfunctions', 'compositor']
+test_plugin_dir = meson.current_build_dir() / 'gst-plugins'
+test_plugin_links = custom_target('test-plugin-links',
+  output : 'gst-plugins.stamp',
+  command : [find_program('link-plugins.sh'), test_plugin_dir,
+    gst_system_plugins, '@OUTPUT@'] + test_plugins,
+  build_by_default : true,
+)
 gst_test_env_vars = {
   'GST_PLUGIN_SYSTEM_PATH_1_0' : '',
-  'GST_PLUGIN_PATH_1_0' : plugin_build_dir + ':' + gst_system_plugins,
+  'GST_PLUGIN_PATH_1_0' : plugin_build_dir + ':' + test_plugin_dir,
+  'RELDISP_TEST_PLUGINS' : ':'.join(['reldisp'] + test_plugins),
   'CK_DEFAULT_TIMEOUT' : '60',
   'GST_DEBUG' : '*:1',
 }
@@ -50,7 +62,7 @@ foreach name, spec : example_tests
     env : env,
     timeout : 180,
     suite : 'examples',
-    depends : [reldisp_plugin],
+    depends : [reldisp_plugin, test_plugin_links],
   )
 endforeach
 
@@ -58,9 +70,10 @@ endforeach
 test('install', sh,
   args : [meson.current_source_dir() / 'install/check-install.sh',
     meson.project_build_root(), meson.project_source_root(),
-    meson.current_build_dir() / 'install-check', gst_system_plugins],
+    meson.current_build_dir() / 'install-check', test_plugin_dir],
   timeout : 300,
   suite : 'install',
+  depends : [reldisp_plugin, test_plugin_links],
   is_parallel : false,
 )
 
@@ -72,6 +85,6 @@ foreach scenario : ['stand', 'walk', 'rotate', 'flicker']
     env : env,
     timeout : 300,
     suite : 'e2e',
-    depends : [reldisp_plugin],
+    depends : [reldisp_plugin, test_plugin_links],
   )
 endforeach

@@ -32,8 +32,8 @@ colour_of_id (guint id)
 
 void
 gst_reldisp_annotate_view (const ReldispCanvas * canvas,
-    const ReldispResult * result, gint camera, gint x_offset,
-    gboolean has_distance)
+    const ReldispResult * result, const ReldispParams * params, gint camera,
+    gint x_offset, gboolean has_distance)
 {
   const ReldispCameraMotion *m = &result->cameras[camera];
   const ReldispObject *o = result->n_objects > 0 ? &result->objects[0] : NULL;
@@ -43,7 +43,7 @@ gst_reldisp_annotate_view (const ReldispCanvas * canvas,
   gdouble scale = MAX (0.35, height / 960.0);
   gint line_height = (gint) (24 * scale) + 4;
   const gchar *name = camera == 0 ? "L" : "R";
-  gchar label[128];
+  gchar label[160];
   guint i;
 
   if (m->motion && result->n_objects == 0) {
@@ -108,9 +108,13 @@ gst_reldisp_annotate_view (const ReldispCanvas * canvas,
    * show a negative disparity. */
   if (camera == RELDISP_CAMERA_LEFT) {
     gboolean toed_in = alignment->far_known && alignment->far_disparity < 0.0;
-    gchar vertical[48] = "", toe_in[48] = "";
+    gchar vertical[80] = "", toe_in[48] = "";
 
-    if (alignment->vertical_offset_known)
+    if (gst_reldisp_vertical_offset_to_set (result, params))
+      g_snprintf (vertical, sizeof (vertical), "vertical offset %.1fpx: "
+          "set vertical-offset=%.1f ", alignment->vertical_offset,
+          alignment->vertical_offset);
+    else if (alignment->vertical_offset_known)
       /* No "-0.0" for straight cameras. */
       g_snprintf (vertical, sizeof (vertical), "vertical offset %.1fpx ",
           fabs (alignment->vertical_offset) < 0.05 ? 0.0 :
@@ -124,4 +128,18 @@ gst_reldisp_annotate_view (const ReldispCanvas * canvas,
           label, scale, COLOUR_TEXT, COLOUR_BACKING);
     }
   }
+}
+
+/* Whether the estimated vertical offset is beyond what vertical-tolerance
+ * allows for around the one set: then nothing can be measured until
+ * vertical-offset is set to it (or the cameras are straightened). */
+gboolean
+gst_reldisp_vertical_offset_to_set (const ReldispResult * result,
+    const ReldispParams * params)
+{
+  const ReldispAlignment *alignment = &result->alignment;
+
+  return alignment->vertical_offset_known &&
+      fabs (alignment->vertical_offset - params->vertical_offset) >
+      params->vertical_tolerance;
 }

@@ -150,11 +150,15 @@ channel_of_component (const GstVideoFormatInfo * finfo, gint comp)
   }
 }
 
-/* Describes a mapped output frame plane by plane for the canvas. */
+/* Describes a mapped output frame plane by plane for the canvas.  In
+ * packed 4:2:2 (YUY2, UYVY) a sample is the two pixels that share a U and a
+ * V: both their Y bytes carry Y, so drawings there have a two-pixel grain
+ * across. */
 static void
 canvas_of_frame (GstVideoFrame * frame, ReldispCanvas * canvas)
 {
   const GstVideoFormatInfo *finfo = frame->info.finfo;
+  guint n_components = GST_VIDEO_FORMAT_INFO_N_COMPONENTS (finfo);
   guint comp, p;
 
   memset (canvas, 0, sizeof (*canvas));
@@ -165,15 +169,30 @@ canvas_of_frame (GstVideoFrame * frame, ReldispCanvas * canvas)
     canvas->planes[p].data = GST_VIDEO_FRAME_PLANE_DATA (frame, p);
     canvas->planes[p].stride = GST_VIDEO_FRAME_PLANE_STRIDE (frame, p);
   }
-  for (comp = 0; comp < GST_VIDEO_FORMAT_INFO_N_COMPONENTS (finfo); comp++) {
+  /* A plane's sample is as large and as subsampled as its coarsest
+   * component's. */
+  for (comp = 0; comp < n_components; comp++) {
     ReldispCanvasPlane *plane =
         &canvas->planes[GST_VIDEO_FORMAT_INFO_PLANE (finfo, comp)];
-    gint offset = GST_VIDEO_FORMAT_INFO_POFFSET (finfo, comp);
 
-    plane->sample_size = GST_VIDEO_FORMAT_INFO_PSTRIDE (finfo, comp);
-    plane->shift_x = GST_VIDEO_FORMAT_INFO_W_SUB (finfo, comp);
-    plane->shift_y = GST_VIDEO_FORMAT_INFO_H_SUB (finfo, comp);
-    if (offset >= 0 && offset < 4)
+    plane->sample_size = MAX (plane->sample_size,
+        GST_VIDEO_FORMAT_INFO_PSTRIDE (finfo, comp));
+    plane->shift_x = MAX (plane->shift_x,
+        (gint) GST_VIDEO_FORMAT_INFO_W_SUB (finfo, comp));
+    plane->shift_y = MAX (plane->shift_y,
+        (gint) GST_VIDEO_FORMAT_INFO_H_SUB (finfo, comp));
+  }
+  /* A finer component repeats inside the sample. */
+  for (comp = 0; comp < n_components; comp++) {
+    ReldispCanvasPlane *plane =
+        &canvas->planes[GST_VIDEO_FORMAT_INFO_PLANE (finfo, comp)];
+    gint pstride = GST_VIDEO_FORMAT_INFO_PSTRIDE (finfo, comp);
+    gint offset;
+
+    for (offset = GST_VIDEO_FORMAT_INFO_POFFSET (finfo, comp);
+        offset >= 0 && offset < plane->sample_size && offset < 4 &&
+        pstride > 0;
+        offset += pstride)
       plane->channels[offset] = channel_of_component (finfo, comp);
   }
 }
@@ -398,8 +417,8 @@ gst_reldisp_compose (GstRelDisp * self, GstBuffer * outbuf,
   if (settings->annotate) {
     for (c = 0; c < 2; c++) {
       if (offsets[c] >= 0)
-        gst_reldisp_annotate_view (&canvas, result, c, offsets[c],
-            has_distance);
+        gst_reldisp_annotate_view (&canvas, result, &settings->params, c,
+            offsets[c], has_distance);
     }
   }
   gst_video_frame_unmap (&out_frame);

@@ -73,6 +73,8 @@ typedef struct
   guint8 *mask[2];
   gsize mask_size[2];
   GstRelDispSummary summary;
+  /* The misalignment warning was posted for this run. */
+  gboolean alignment_warned;
 } GstRelDispState;
 
 struct _GstRelDisp
@@ -152,8 +154,10 @@ void gst_reldisp_attach_metas (GstBuffer * outbuf,
 
 /* gstreldisp-annotate.c */
 void gst_reldisp_annotate_view (const ReldispCanvas * canvas,
-    const ReldispResult * result, gint camera, gint x_offset,
-    gboolean has_distance);
+    const ReldispResult * result, const ReldispParams * params, gint camera,
+    gint x_offset, gboolean has_distance);
+gboolean gst_reldisp_vertical_offset_to_set (const ReldispResult * result,
+    const ReldispParams * params);
 
 G_END_DECLS
 #endif /* __GST_RELDISP_PRIVATE_H__ */

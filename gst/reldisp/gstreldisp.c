@@ -370,7 +370,7 @@ G_STATIC_ASSERT (G_N_ELEMENTS (core_properties) == PROP_LAST_CORE);
 #define ANALYSIS_FORMATS "{ GRAY8, I420, YV12, NV12, NV21, Y42B, Y444, " \
   "YUY2, UYVY, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR }"
 #define OUTPUT_FORMATS "{ I420, YV12, NV12, NV21, Y42B, Y444, GRAY8, " \
-  "RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR }"
+  "YUY2, UYVY, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR }"
 
 static GstStaticPadTemplate sink_left_template =
 GST_STATIC_PAD_TEMPLATE ("sink_left", GST_PAD_SINK, GST_PAD_ALWAYS,
@@ -427,6 +427,8 @@ static void gst_reldisp_get_property (GObject * object, guint prop_id,
     GValue * value, GParamSpec * pspec);
 static gboolean gst_reldisp_sink_event (GstAggregator * agg,
     GstAggregatorPad * pad, GstEvent * event);
+static gboolean gst_reldisp_sink_query (GstAggregator * agg,
+    GstAggregatorPad * pad, GstQuery * query);
 static gboolean gst_reldisp_start (GstAggregator * agg);
 static gboolean gst_reldisp_stop (GstAggregator * agg);
 static gboolean gst_reldisp_propose_allocation (GstAggregator * agg,
@@ -436,6 +438,9 @@ static GstCaps *gst_reldisp_fixate_src_caps (GstAggregator * agg,
     GstCaps * caps);
 static GstCaps *gst_reldisp_update_caps (GstVideoAggregator * vagg,
     GstCaps * caps);
+static void gst_reldisp_find_best_format (GstVideoAggregator * vagg,
+    GstCaps * downstream_caps, GstVideoInfo * best_info,
+    gboolean * at_least_one_alpha);
 static GstFlowReturn gst_reldisp_aggregate_frames (GstVideoAggregator * vagg,
     GstBuffer * outbuf);
 static gboolean gst_reldisp_calibrate (GstRelDisp * self, gdouble distance);
@@ -573,6 +578,7 @@ gst_reldisp_class_init (GstRelDispClass * klass)
       "gst-reldisp developers");
 
   agg_class->sink_event = GST_DEBUG_FUNCPTR (gst_reldisp_sink_event);
+  agg_class->sink_query = GST_DEBUG_FUNCPTR (gst_reldisp_sink_query);
   agg_class->start = GST_DEBUG_FUNCPTR (gst_reldisp_start);
   agg_class->stop = GST_DEBUG_FUNCPTR (gst_reldisp_stop);
   agg_class->flush = GST_DEBUG_FUNCPTR (gst_reldisp_flush);
@@ -580,6 +586,8 @@ gst_reldisp_class_init (GstRelDispClass * klass)
       GST_DEBUG_FUNCPTR (gst_reldisp_propose_allocation);
   agg_class->fixate_src_caps = GST_DEBUG_FUNCPTR (gst_reldisp_fixate_src_caps);
   vagg_class->update_caps = GST_DEBUG_FUNCPTR (gst_reldisp_update_caps);
+  vagg_class->find_best_format =
+      GST_DEBUG_FUNCPTR (gst_reldisp_find_best_format);
   vagg_class->aggregate_frames =
       GST_DEBUG_FUNCPTR (gst_reldisp_aggregate_frames);
 
@@ -833,6 +841,7 @@ gst_reldisp_start (GstAggregator * agg)
     return FALSE;
   }
   reset_stream_state (&self->state);
+  self->state.alignment_warned = FALSE;
   return GST_AGGREGATOR_CLASS (parent_class)->start (agg);
 }
 
@@ -941,6 +950,60 @@ gst_reldisp_post_size_mismatch (GstRelDisp * self, const gchar * where,
           heights[0], widths[1], heights[1]));
 }
 
+/* The fastest camera's frame rate; FALSE when neither is known yet. */
+static gboolean
+get_input_rate (GstRelDisp * self, gint * fps_n, gint * fps_d)
+{
+  gdouble best_fps = 0.0;
+  gint c;
+
+  *fps_n = 0;
+  *fps_d = 1;
+  GST_OBJECT_LOCK (self);
+  for (c = 0; c < 2; c++) {
+    GstVideoInfo *info = &self->pads[c]->info;
+    gdouble fps = 0.0;
+
+    if (!info->finfo || GST_VIDEO_INFO_FPS_N (info) <= 0 ||
+        GST_VIDEO_INFO_FPS_D (info) <= 0)
+      continue;
+    gst_util_fraction_to_double (GST_VIDEO_INFO_FPS_N (info),
+        GST_VIDEO_INFO_FPS_D (info), &fps);
+    if (fps > best_fps) {
+      best_fps = fps;
+      *fps_n = GST_VIDEO_INFO_FPS_N (info);
+      *fps_d = GST_VIDEO_INFO_FPS_D (info);
+    }
+  }
+  GST_OBJECT_UNLOCK (self);
+  return *fps_n > 0;
+}
+
+/* Caps at the cameras' rate first, wherever downstream takes it: every
+ * stereo pair is analysed only when reldisp outputs a frame for it, so a
+ * slower display (videorate after reldisp) must not slow the analysis. */
+static GstCaps *
+prefer_input_rate (GstRelDisp * self, GstCaps * caps)
+{
+  GstCaps *at_rate, *possible;
+  gint fps_n, fps_d;
+
+  if (!caps || !get_input_rate (self, &fps_n, &fps_d))
+    return caps;
+  at_rate = gst_caps_copy (caps);
+  gst_caps_set_simple (at_rate, "framerate", GST_TYPE_FRACTION, fps_n, fps_d,
+      NULL);
+  possible = gst_caps_intersect (at_rate, caps);
+  gst_caps_unref (at_rate);
+  if (gst_caps_is_empty (possible)) {
+    GST_INFO_OBJECT (self, "downstream does not take %d/%d fps: pairs are "
+        "analysed at the output rate", fps_n, fps_d);
+    gst_caps_unref (possible);
+    return caps;
+  }
+  return gst_caps_merge (possible, caps);
+}
+
 static GstCaps *
 gst_reldisp_update_caps (GstVideoAggregator * vagg, GstCaps * caps)
 {
@@ -954,7 +1017,72 @@ gst_reldisp_update_caps (GstVideoAggregator * vagg, GstCaps * caps)
     gst_reldisp_post_size_mismatch (self, "update_caps", widths, heights);
     return NULL;
   }
-  return GST_VIDEO_AGGREGATOR_CLASS (parent_class)->update_caps (vagg, caps);
+  return prefer_input_rate (self,
+      GST_VIDEO_AGGREGATOR_CLASS (parent_class)->update_caps (vagg, caps));
+}
+
+/* The output format: the left camera's (else the right's) where downstream
+ * takes it, else what downstream prefers.  Unlike GstVideoAggregator's
+ * choice, an input with alpha does not ask for an output with alpha:
+ * reldisp shows the views side by side and blends nothing. */
+static void
+gst_reldisp_find_best_format (GstVideoAggregator * vagg,
+    GstCaps * downstream_caps, GstVideoInfo * best_info,
+    gboolean * at_least_one_alpha)
+{
+  GstRelDisp *self = GST_RELDISP (vagg);
+  gint c;
+
+  GST_OBJECT_LOCK (self);
+  for (c = 0; c < 2; c++) {
+    GstVideoInfo *info = &self->pads[c]->info;
+    GstCaps *possible;
+    GstStructure *s;
+    gboolean takes;
+
+    if (!info->finfo
+        || GST_VIDEO_INFO_FORMAT (info) == GST_VIDEO_FORMAT_UNKNOWN)
+      continue;
+    if (GST_VIDEO_INFO_HAS_ALPHA (info))
+      *at_least_one_alpha = TRUE;
+    possible = gst_video_info_to_caps (info);
+    s = gst_caps_get_structure (possible, 0);
+    gst_structure_remove_fields (s, "width", "height", "framerate",
+        "pixel-aspect-ratio", "interlace-mode", "colorimetry", "chroma-site",
+        NULL);
+    takes = gst_caps_can_intersect (downstream_caps, possible);
+    gst_caps_unref (possible);
+    if (takes) {
+      *best_info = *info;
+      break;
+    }
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+/* Any input format converts to any output format (see find_best_format):
+ * the caps a camera may send do not depend on what downstream takes, as
+ * GstVideoAggregator's own answer makes them when it expects to blend. */
+static gboolean
+gst_reldisp_sink_query (GstAggregator * agg, GstAggregatorPad * pad,
+    GstQuery * query)
+{
+  if (GST_QUERY_TYPE (query) == GST_QUERY_CAPS) {
+    GstCaps *filter, *caps = gst_pad_get_pad_template_caps (GST_PAD (pad));
+
+    gst_query_parse_caps (query, &filter);
+    if (filter) {
+      GstCaps *both = gst_caps_intersect_full (filter, caps,
+          GST_CAPS_INTERSECT_FIRST);
+
+      gst_caps_unref (caps);
+      caps = both;
+    }
+    gst_query_set_caps_result (query, caps);
+    gst_caps_unref (caps);
+    return TRUE;
+  }
+  return GST_AGGREGATOR_CLASS (parent_class)->sink_query (agg, pad, query);
 }
 
 static GstCaps *
@@ -962,38 +1090,22 @@ gst_reldisp_fixate_src_caps (GstAggregator * agg, GstCaps * caps)
 {
   GstRelDisp *self = GST_RELDISP (agg);
   gint widths[2], heights[2];
-  gint width, height, views, c;
-  gint best_fps_n = 0, best_fps_d = 1;
-  gdouble best_fps = 0.0;
+  gint width, height, views;
+  gint best_fps_n, best_fps_d;
   GstRelDispOutput output;
   GstStructure *s;
 
   gst_reldisp_get_input_sizes (self, widths, heights);
   width = widths[0] > 0 ? widths[0] : widths[1];
   height = heights[0] > 0 ? heights[0] : heights[1];
-
-  GST_OBJECT_LOCK (self);
-  output = self->settings.output;
-  for (c = 0; c < 2; c++) {
-    GstVideoInfo *info = &self->pads[c]->info;
-    gdouble fps = 0.0;
-
-    if (!info->finfo || GST_VIDEO_INFO_FPS_D (info) == 0)
-      continue;
-    gst_util_fraction_to_double (GST_VIDEO_INFO_FPS_N (info),
-        GST_VIDEO_INFO_FPS_D (info), &fps);
-    if (fps > best_fps) {
-      best_fps = fps;
-      best_fps_n = GST_VIDEO_INFO_FPS_N (info);
-      best_fps_d = GST_VIDEO_INFO_FPS_D (info);
-    }
-  }
-  GST_OBJECT_UNLOCK (self);
-
-  if (best_fps_n <= 0) {
+  if (!get_input_rate (self, &best_fps_n, &best_fps_d)) {
     best_fps_n = 25;
     best_fps_d = 1;
   }
+
+  GST_OBJECT_LOCK (self);
+  output = self->settings.output;
+  GST_OBJECT_UNLOCK (self);
   views = (output == GST_RELDISP_OUTPUT_SIDE_BY_SIDE ||
       output == GST_RELDISP_OUTPUT_MOTION) ? 2 : 1;
 
@@ -1152,6 +1264,24 @@ report (GstRelDisp * self, GstBuffer * outbuf,
   GstClockTime elapsed;
   gint offsets[2];
 
+  if (!self->state.alignment_warned &&
+      gst_reldisp_vertical_offset_to_set (result, &settings->params)) {
+    const ReldispAlignment *alignment = &result->alignment;
+
+    /* Once per run: every object stays invalid until it is set. */
+    self->state.alignment_warned = TRUE;
+    GST_ELEMENT_WARNING (self, STREAM, FAILED,
+        ("The cameras are not level: the left picture lies %.1f px lower "
+            "than the right one, more than vertical-tolerance (%.1f px) "
+            "allows, so nothing is measured. Set vertical-offset=%.1f or "
+            "straighten the cameras.", alignment->vertical_offset,
+            settings->params.vertical_tolerance,
+            alignment->vertical_offset),
+        ("vertical-offset-estimate %.2f px from %u samples, vertical-offset "
+            "%.2f", alignment->vertical_offset,
+            alignment->vertical_offset_samples,
+            settings->params.vertical_offset));
+  }
   gst_reldisp_view_offsets (settings->output, result->width, offsets);
   structure = gst_reldisp_structure_of_result (result, times, has_distance);
   gst_reldisp_attach_metas (outbuf, result, offsets, has_distance, structure);

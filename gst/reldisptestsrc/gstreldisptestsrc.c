@@ -111,6 +111,9 @@ struct _GstRelDispTestSrc
   guint8 *luma;
   guint8 *surface;
   gsize plane_size;
+  /* One frame period once caps are set, else GST_CLOCK_TIME_NONE; under
+   * the object lock (latency queries come from any thread). */
+  GstClockTime frame_period;
 };
 
 #define gst_reldisp_test_src_parent_class parent_class
@@ -173,6 +176,7 @@ static GstCaps *gst_reldisp_test_src_fixate (GstBaseSrc * src,
     GstCaps * caps);
 static gboolean gst_reldisp_test_src_set_caps (GstBaseSrc * src,
     GstCaps * caps);
+static gboolean gst_reldisp_test_src_query (GstBaseSrc * src, GstQuery * query);
 static gboolean gst_reldisp_test_src_is_seekable (GstBaseSrc * src);
 static gboolean gst_reldisp_test_src_do_seek (GstBaseSrc * src,
     GstSegment * segment);
@@ -324,6 +328,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
       GST_DEBUG_FUNCPTR (gst_reldisp_test_src_is_seekable);
   base_class->do_seek = GST_DEBUG_FUNCPTR (gst_reldisp_test_src_do_seek);
   base_class->get_times = GST_DEBUG_FUNCPTR (gst_reldisp_test_src_get_times);
+  base_class->query = GST_DEBUG_FUNCPTR (gst_reldisp_test_src_query);
   push_class->fill = GST_DEBUG_FUNCPTR (gst_reldisp_test_src_fill);
 
   gst_type_mark_as_plugin_api (GST_TYPE_RELDISP_TEST_SRC_VIEW, 0);
@@ -341,6 +346,7 @@ gst_reldisp_test_src_init (GstRelDispTestSrc * self)
   self->settings.post_messages = DEFAULT_POST_MESSAGES;
   gst_base_src_set_format (GST_BASE_SRC (self), GST_FORMAT_TIME);
   gst_base_src_set_live (GST_BASE_SRC (self), DEFAULT_IS_LIVE);
+  self->frame_period = GST_CLOCK_TIME_NONE;
 }
 
 static void
@@ -541,9 +547,38 @@ gst_reldisp_test_src_set_caps (GstBaseSrc * src, GstCaps * caps)
   }
   self->info = info;
   self->have_info = TRUE;
+  GST_OBJECT_LOCK (self);
+  self->frame_period = GST_VIDEO_INFO_FPS_N (&info) > 0 ?
+      gst_util_uint64_scale (GST_SECOND, GST_VIDEO_INFO_FPS_D (&info),
+      GST_VIDEO_INFO_FPS_N (&info)) : GST_CLOCK_TIME_NONE;
+  GST_OBJECT_UNLOCK (self);
   /* GstBaseSrc allocates output buffers of the block size. */
   gst_base_src_set_blocksize (src, GST_VIDEO_INFO_SIZE (&info));
   return TRUE;
+}
+
+/* Like a camera: a frame is ready a frame period after its exposure
+ * started, and any amount of downstream buffering is fine. */
+static gboolean
+gst_reldisp_test_src_query (GstBaseSrc * src, GstQuery * query)
+{
+  GstRelDispTestSrc *self = GST_RELDISP_TEST_SRC (src);
+
+  if (GST_QUERY_TYPE (query) == GST_QUERY_LATENCY) {
+    GstClockTime period;
+
+    GST_OBJECT_LOCK (self);
+    period = self->frame_period;
+    GST_OBJECT_UNLOCK (self);
+    if (!GST_CLOCK_TIME_IS_VALID (period))
+      return FALSE;
+    gst_query_set_latency (query, gst_base_src_is_live (src), period,
+        GST_CLOCK_TIME_NONE);
+    GST_DEBUG_OBJECT (self, "latency %" GST_TIME_FORMAT,
+        GST_TIME_ARGS (period));
+    return TRUE;
+  }
+  return GST_BASE_SRC_CLASS (parent_class)->query (src, query);
 }
 
 static gboolean

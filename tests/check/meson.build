@@ -24,6 +24,10 @@ check_suites = {
     'test_unlinked_pad_is_an_error', 'test_camera_removed_while_playing',
     'test_state_cycles', 'test_brightness_step',
   ]],
+  'reldisp-pipelines' : ['elements/reldisp-pipelines.c', [
+    'test_live_pipeline_runs_clean', 'test_slower_display_analyses_every_pair',
+    'test_alpha_input_any_output', 'test_only_the_plugins_the_tests_use',
+  ]],
   'reldisp-objects' : ['elements/reldisp-objects.c', [
     'test_two_objects_in_message_and_meta', 'test_max_objects_and_paper_mode',
     'test_calibrate_signal', 'test_vertical_offset_estimate',
@@ -46,7 +50,7 @@ foreach name, spec : check_suites
       env : env,
       timeout : 180,
       suite : 'elements',
-      depends : [reldisp_plugin],
+      depends : [reldisp_plugin, test_plugin_links],
     )
   endforeach
 endforeach

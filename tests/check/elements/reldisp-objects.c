@@ -25,6 +25,9 @@ stereo_pipeline (const gchar * scenario, const gchar * src_extra,
       src_extra, frames, reldisp_extra);
 }
 
+/* The text of the last warning run_pipeline() saw (NULL: none). */
+static gchar *last_warning;
+
 /* Runs a pipeline to EOS, handing every element message to on_message. */
 static void
 run_pipeline (GstElement * pipeline,
@@ -50,6 +53,15 @@ run_pipeline (GstElement * pipeline,
 
         gst_message_parse_error (msg, &err, &debug);
         fail ("error: %s (%s)", err->message, debug);
+        break;
+      }
+      case GST_MESSAGE_WARNING:{
+        GError *err = NULL;
+
+        gst_message_parse_warning (msg, &err, NULL);
+        g_free (last_warning);
+        last_warning = g_strdup (err->message);
+        g_error_free (err);
         break;
       }
       case GST_MESSAGE_EOS:
@@ -290,6 +302,7 @@ typedef struct
 {
   gboolean known;
   gdouble estimate;
+  guint with_estimate;
 } Alignment;
 
 static void
@@ -299,21 +312,44 @@ read_alignment (const GstStructure * s, gpointer data)
 
   if (!gst_structure_has_name (s, "reldisp"))
     return;
-  if (gst_structure_get_double (s, "vertical-offset-estimate", &a->estimate))
+  if (gst_structure_get_double (s, "vertical-offset-estimate", &a->estimate)) {
     a->known = TRUE;
+    a->with_estimate++;
+  }
 }
 
+/* The estimate is there within the tolerance (6 px) and beyond it (20 px,
+ * where every object is refused): then a warning says what to set. */
 GST_START_TEST (test_vertical_offset_estimate)
 {
-  gchar *desc = stereo_pipeline ("walk", "vertical-shift=6", 120, "");
-  GstElement *pipeline = gst_parse_launch (desc, NULL);
-  Alignment a = { 0 };
+  static const gdouble shifts[] = { 6.0, 20.0 };
+  guint i;
 
-  run_pipeline (pipeline, read_alignment, &a);
-  fail_unless (a.known);
-  fail_unless (fabs (a.estimate + 6.0) <= 1.0, "estimate %f", a.estimate);
-  gst_object_unref (pipeline);
-  g_free (desc);
+  for (i = 0; i < G_N_ELEMENTS (shifts); i++) {
+    gchar *shift = g_strdup_printf ("vertical-shift=%g", shifts[i]);
+    gchar *desc = stereo_pipeline ("walk", shift, 240, "");
+    GstElement *pipeline = gst_parse_launch (desc, NULL);
+    Alignment a = { 0 };
+
+    g_clear_pointer (&last_warning, g_free);
+    run_pipeline (pipeline, read_alignment, &a);
+    fail_unless (a.known, "no estimate at a shift of %g px", shifts[i]);
+    fail_unless (a.with_estimate >= 120, "%u messages with the estimate",
+        a.with_estimate);
+    fail_unless (fabs (a.estimate + shifts[i]) <= 1.0, "estimate %f at %g",
+        a.estimate, shifts[i]);
+    if (shifts[i] > 12.0) {
+      fail_unless (last_warning != NULL, "no warning at %g px", shifts[i]);
+      fail_unless (strstr (last_warning, "vertical-offset=") != NULL, "%s",
+          last_warning);
+    } else {
+      fail_unless (last_warning == NULL, "%s", last_warning);
+    }
+    g_clear_pointer (&last_warning, g_free);
+    gst_object_unref (pipeline);
+    g_free (desc);
+    g_free (shift);
+  }
 }
 
 GST_END_TEST;

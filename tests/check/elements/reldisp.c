@@ -290,8 +290,8 @@ GST_START_TEST (test_output_modes)
 GST_END_TEST;
 
 static const gchar *output_formats[] = {
-  "I420", "YV12", "NV12", "NV21", "Y42B", "Y444", "GRAY8", "RGB", "BGR",
-  "RGBx", "BGRx", "xRGB", "xBGR", "RGBA", "BGRA", "ARGB", "ABGR",
+  "I420", "YV12", "NV12", "NV21", "Y42B", "Y444", "GRAY8", "YUY2", "UYVY",
+  "RGB", "BGR", "RGBx", "BGRx", "xRGB", "xBGR", "RGBA", "BGRA", "ARGB", "ABGR",
 };
 
 static GstBuffer *
@@ -333,6 +333,8 @@ GST_START_TEST (test_annotation_every_output_format)
     GstVideoFrame a, p;
     gint column = (gint) rect_x (1) + (gint) DISPARITY;
     gint comp = 0, y, changed = 0;
+    gboolean packed_422 = g_str_equal (output_formats[f], "YUY2") ||
+        g_str_equal (output_formats[f], "UYVY");
 
     fail_unless_equals_string (gst_video_format_to_string
         (GST_VIDEO_INFO_FORMAT (&info)), output_formats[f]);
@@ -348,7 +350,11 @@ GST_START_TEST (test_annotation_every_output_format)
           + y * GST_VIDEO_FRAME_COMP_STRIDE (&p, comp);
       gint ps = GST_VIDEO_FRAME_COMP_PSTRIDE (&a, comp);
 
-      if (ra[column * ps] != rp[column * ps])
+      /* Packed 4:2:2 is drawn a pair of pixels at a time: the line may
+       * fall on the pair next to the column. */
+      if (ra[column * ps] != rp[column * ps] || (packed_422 &&
+              (ra[(column + 1) * ps] != rp[(column + 1) * ps] ||
+                  ra[(column - 1) * ps] != rp[(column - 1) * ps])))
         changed++;
       /* Far from any annotation the picture is untouched. */
       fail_unless_equals_int (ra[(WIDTH - 20) * ps], rp[(WIDTH - 20) * ps]);

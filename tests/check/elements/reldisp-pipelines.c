@@ -1,0 +1,250 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ *
+ * reldisp in whole pipelines as users build them: live sources into a
+ * synchronised sink, a slower display after reldisp, inputs with alpha into
+ * an output without, and the plugins the tests themselves load.
+ */
+
+#include <gst/check/gstcheck.h>
+#include <gst/video/video.h>
+
+#define FPS 30
+
+typedef struct
+{
+  guint messages;
+  guint analysed;
+  guint valid;
+  guint warnings;
+  gchar *first_warning;
+} Seen;
+
+static void
+seen_clear (Seen * seen)
+{
+  g_free (seen->first_warning);
+}
+
+/* Runs a pipeline to EOS, counting reldisp messages and warnings; any error
+ * fails the test. */
+static void
+run_to_eos (GstElement * pipeline, Seen * seen)
+{
+  GstBus *bus = gst_element_get_bus (pipeline);
+  gboolean done = FALSE;
+
+  memset (seen, 0, sizeof (*seen));
+  fail_unless (gst_element_set_state (pipeline, GST_STATE_PLAYING) !=
+      GST_STATE_CHANGE_FAILURE);
+  while (!done) {
+    GstMessage *msg = gst_bus_timed_pop (bus, 60 * GST_SECOND);
+    const GstStructure *s;
+
+    fail_unless (msg != NULL, "no message within 60 s");
+    switch (GST_MESSAGE_TYPE (msg)) {
+      case GST_MESSAGE_ELEMENT:
+        s = gst_message_get_structure (msg);
+        if (s && gst_structure_has_name (s, "reldisp")) {
+          gboolean valid = FALSE;
+
+          seen->messages++;
+          seen->analysed += g_str_equal (gst_structure_get_string (s,
+                  "state"), "analysed");
+          gst_structure_get_boolean (s, "valid", &valid);
+          seen->valid += valid;
+        }
+        break;
+      case GST_MESSAGE_WARNING:{
+        GError *err = NULL;
+        gchar *debug = NULL;
+
+        gst_message_parse_warning (msg, &err, &debug);
+        if (!seen->first_warning)
+          seen->first_warning = g_strdup_printf ("%s (%s)", err->message,
+              debug);
+        seen->warnings++;
+        g_clear_error (&err);
+        g_free (debug);
+        break;
+      }
+      case GST_MESSAGE_ERROR:{
+        GError *err = NULL;
+        gchar *debug = NULL;
+
+        gst_message_parse_error (msg, &err, &debug);
+        fail ("error: %s (%s)", err->message, debug);
+        break;
+      }
+      case GST_MESSAGE_EOS:
+        done = TRUE;
+        break;
+      default:
+        break;
+    }
+    gst_message_unref (msg);
+  }
+  gst_element_set_state (pipeline, GST_STATE_NULL);
+  gst_object_unref (bus);
+}
+
+static GstElement *
+launch (const gchar * description)
+{
+  GError *err = NULL;
+  GstElement *pipeline = gst_parse_launch (description, &err);
+
+  fail_unless (pipeline != NULL, "%s: %s", description,
+      err ? err->message : "?");
+  g_clear_error (&err);
+  return pipeline;
+}
+
+/* The live pipeline of the docs: two live test cameras into reldisp into a
+ * synchronised sink.  The sources report a frame of latency, the pipeline
+ * raises no warning (no "add queues", no processing deadline), and the
+ * pairs are analysed. */
+GST_START_TEST (test_live_pipeline_runs_clean)
+{
+  const guint frames = 90;
+  GstElement *pipeline = launch ("reldisptestsrc name=left view=left "
+      "is-live=true num-buffers=90 ! r.sink_left "
+      "reldisptestsrc view=right is-live=true num-buffers=90 ! r.sink_right "
+      "reldisp name=r baseline=0.08 hfov=60 ! fakesink sync=true");
+  GstElement *left = gst_bin_get_by_name (GST_BIN (pipeline), "left");
+  GstQuery *query = gst_query_new_latency ();
+  GstClockTime min = 0, max = 0;
+  gboolean live = FALSE;
+  Seen seen;
+
+  fail_unless (gst_element_set_state (pipeline, GST_STATE_PAUSED) !=
+      GST_STATE_CHANGE_FAILURE);
+  fail_unless (gst_element_get_state (pipeline, NULL, NULL,
+          10 * GST_SECOND) != GST_STATE_CHANGE_FAILURE);
+  fail_unless (gst_element_query (left, query));
+  gst_query_parse_latency (query, &live, &min, &max);
+  fail_unless (live);
+  fail_unless_equals_uint64 (min, GST_SECOND / FPS);
+  fail_unless (!GST_CLOCK_TIME_IS_VALID (max) || max >= min);
+  gst_query_unref (query);
+  gst_object_unref (left);
+
+  run_to_eos (pipeline, &seen);
+  fail_unless (seen.warnings == 0, "%u warnings, the first: %s",
+      seen.warnings, seen.first_warning);
+  /* The first pair is the reference; on a busy test machine a pair may go
+   * stale when one camera's frame is late. */
+  fail_unless (seen.analysed * 100 >= (frames - 1) * 90,
+      "%u of %u pairs analysed", seen.analysed, frames - 1);
+  fail_unless (seen.valid > 0);
+  seen_clear (&seen);
+  gst_object_unref (pipeline);
+}
+
+GST_END_TEST;
+
+/* A user thins the display: reldisp ! videorate ! 5 fps.  The analysis
+ * still runs at the cameras' rate, every pair with its message. */
+GST_START_TEST (test_slower_display_analyses_every_pair)
+{
+  GstElement *pipeline = launch ("reldisptestsrc view=left num-buffers=60 ! "
+      "r.sink_left reldisptestsrc view=right num-buffers=60 ! r.sink_right "
+      "reldisp name=r ! videorate ! video/x-raw,framerate=5/1 ! fakesink");
+  Seen seen;
+
+  run_to_eos (pipeline, &seen);
+  fail_unless_equals_int (seen.analysed, 59);
+  fail_unless (seen.valid >= 50, "%u valid", seen.valid);
+  seen_clear (&seen);
+  gst_object_unref (pipeline);
+
+  /* At 1 fps too: no gap between analysed pairs resets the state. */
+  pipeline = launch ("reldisptestsrc view=left num-buffers=60 ! r.sink_left "
+      "reldisptestsrc view=right num-buffers=60 ! r.sink_right "
+      "reldisp name=r ! videorate ! video/x-raw,framerate=1/1 ! fakesink");
+  run_to_eos (pipeline, &seen);
+  fail_unless_equals_int (seen.analysed, 59);
+  seen_clear (&seen);
+  gst_object_unref (pipeline);
+}
+
+GST_END_TEST;
+
+/* Cameras with alpha (BGRA, RGBA) into an output without: reldisp blends
+ * nothing, so any output format is fine. */
+GST_START_TEST (test_alpha_input_any_output)
+{
+  static const gchar *cases[][2] = {
+    {"BGRA", "I420"}, {"RGBA", "NV12"}, {"ARGB", "GRAY8"}, {"I420", "BGRA"},
+  };
+  guint i;
+
+  for (i = 0; i < G_N_ELEMENTS (cases); i++) {
+    gchar *description = g_strdup_printf ("reldisptestsrc view=left "
+        "num-buffers=20 ! video/x-raw,format=%s,width=320,height=240 ! "
+        "r.sink_left reldisptestsrc view=right num-buffers=20 ! "
+        "video/x-raw,format=%s,width=320,height=240 ! r.sink_right "
+        "reldisp name=r ! video/x-raw,format=%s ! fakesink", cases[i][0],
+        cases[i][0], cases[i][1]);
+    GstElement *pipeline = launch (description);
+    Seen seen;
+
+    run_to_eos (pipeline, &seen);
+    fail_unless_equals_int (seen.analysed, 19);
+    fail_unless (seen.valid > 10, "%s into %s: %u valid", cases[i][0],
+        cases[i][1], seen.valid);
+    seen_clear (&seen);
+    gst_object_unref (pipeline);
+    g_free (description);
+  }
+}
+
+GST_END_TEST;
+
+/* The tests load only the plugins they use, whatever else is installed
+ * (other plugins' own leaks and crashes are not this project's). */
+GST_START_TEST (test_only_the_plugins_the_tests_use)
+{
+  const gchar *list = g_getenv ("RELDISP_TEST_PLUGINS");
+  GList *plugins = gst_registry_get_plugin_list (gst_registry_get ());
+  gchar **allowed;
+  GstPlugin *own;
+  GList *l;
+  guint found = 0;
+
+  fail_unless (list != NULL, "RELDISP_TEST_PLUGINS is not set");
+  allowed = g_strsplit (list, ":", -1);
+  for (l = plugins; l; l = l->next) {
+    const gchar *name = gst_plugin_get_name (l->data);
+
+    /* staticelements: GStreamer's own, built into libgstreamer. */
+    fail_unless (g_str_equal (name, "staticelements") ||
+        g_strv_contains ((const gchar * const *) allowed, name),
+        "plugin %s (%s) was loaded", name, gst_plugin_get_filename (l->data));
+    found++;
+  }
+  /* The test's own elements were found. */
+  fail_unless (found >= 2);
+  own = gst_registry_find_plugin (gst_registry_get (), "reldisp");
+  fail_unless (own != NULL);
+  gst_object_unref (own);
+  gst_plugin_list_free (plugins);
+  g_strfreev (allowed);
+}
+
+GST_END_TEST;
+
+static Suite *
+reldisp_pipelines_suite (void)
+{
+  Suite *s = suite_create ("reldisp-pipelines");
+  TCase *tc = tcase_create ("general");
+
+  suite_add_tcase (s, tc);
+  tcase_add_test (tc, test_live_pipeline_runs_clean);
+  tcase_add_test (tc, test_slower_display_analyses_every_pair);
+  tcase_add_test (tc, test_alpha_input_any_output);
+  tcase_add_test (tc, test_only_the_plugins_the_tests_use);
+  return s;
+}
+
+GST_CHECK_MAIN (reldisp_pipelines);
