@@ -188,6 +188,12 @@ struct _ReldispScene {
   std::string last_error;
   std::vector<uint8_t> ids;
   std::vector<float> values;
+  // The wall seen through each pixel centre, per view: the cameras do not
+  // move, so it is cast once per size.
+  struct WallCache {
+    int width = 0, height = 0;
+    std::vector<float> values;
+  } walls[2];
 };
 
 namespace {
@@ -274,6 +280,42 @@ Vec3 figure_point(const Figure &f, double s, double y) {
   return {f.x + s * std::cos(f.yaw), y, f.z + s * std::sin(f.yaw)};
 }
 
+// Pixels [x0, x1) x [y0, y1) that a figure may cover: the image of the
+// rectangle of its plane that holds every body part (with arms at any
+// angle), one pixel wider each way for rounding.  The whole frame when part
+// of that rectangle is behind the camera.
+struct PixelBox {
+  int x0, y0, x1, y1;
+};
+
+PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
+                       int height) {
+  constexpr double kReach = kShoulderS + kArmLength + kArmRadius;
+  constexpr double kTop = kShoulderY + kArmLength + kArmRadius;
+  constexpr double kBottom = kShoulderY - kArmLength - kArmRadius;
+  static_assert(kTop > kHeadY + kHeadRadius && kReach > kTorsoHalfWidth &&
+                    kBottom > 0.0,
+                "the rectangle holds the head, torso and arms; legs start "
+                "at the floor");
+  double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+  for (double s : {-kReach, kReach}) {
+    for (double y : {0.0, kTop}) {
+      double u, v;
+      if (!project(cam, figure_point(f, s, y), u, v))
+        return {0, 0, width, height};
+      u0 = std::min(u0, u);
+      u1 = std::max(u1, u);
+      v0 = std::min(v0, v);
+      v1 = std::max(v1, v);
+    }
+  }
+  auto clamp_to = [](double value, int limit) {
+    return static_cast<int>(std::clamp(value, 0.0, static_cast<double>(limit)));
+  };
+  return {clamp_to(std::floor(u0) - 1, width), clamp_to(std::floor(v0) - 1, height),
+          clamp_to(std::ceil(u1) + 1, width), clamp_to(std::ceil(v1) + 1, height)};
+}
+
 double brightness_at(const ReldispSceneParams &p, double t) {
   if (p.flicker <= 0) return 1.0;
   // Auto-exposure steps every 0.8 s plus a slow beat of the mains flicker.
@@ -287,8 +329,12 @@ struct Sample {
   double value;
 };
 
+// Only the figures whose bit is set in candidates can be hit; the wall
+// value, when known, is passed as wall (NaN: cast it).
 Sample cast(const _ReldispScene &scene, const Camera &cam,
-            const FigureGeometry *figures, int n, double u, double v) {
+            const FigureGeometry *figures, int n, double u, double v,
+            unsigned candidates = ~0u,
+            double wall = std::numeric_limits<double>::quiet_NaN()) {
   // Ray direction in world coordinates.
   const double xc = (u - cam.cx) / cam.focal, yc = -(v - cam.cy) / cam.focal;
   const double cs = cam.cos_yaw, sn = cam.sin_yaw;
@@ -298,6 +344,7 @@ Sample cast(const _ReldispScene &scene, const Camera &cam,
   double nearest = std::numeric_limits<double>::infinity();
   Sample hit{0, 0.0};
   for (int i = 0; i < n; i++) {
+    if (!(candidates >> i & 1u)) continue;
     const FigureGeometry &g = figures[i];
     const Figure &f = g.figure;
     const Vec3 normal{-g.sin_yaw, 0.0, g.cos_yaw};
@@ -325,7 +372,9 @@ Sample cast(const _ReldispScene &scene, const Camera &cam,
     }
     hit = {1 + i, value};
   }
-  if (hit.id == 0) {
+  if (hit.id == 0 && !std::isnan(wall)) {
+    hit.value = wall;
+  } else if (hit.id == 0) {
     const double k = (kWallDepth - o.z) / dir.z;
     const double wx = o.x + k * dir.x, wy = o.y + k * dir.y;
     hit.value = scene.wall.at((wx + 4.0) * 128, (wy + 1.0) * 128);
@@ -430,13 +479,42 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
     scene->ids.resize(pixels);
     scene->values.resize(pixels);
 
+    _ReldispScene::WallCache &wall = scene->walls[view];
+    if (wall.width != width || wall.height != height) {
+      wall.values.resize(pixels);
+      for (int y = 0; y < height; y++)
+        for (int x = 0; x < width; x++)
+          wall.values[static_cast<size_t>(y) * width + x] = static_cast<float>(
+              cast(*scene, cam, figures, 0, x + 0.5, y + 0.5).value);
+      wall.width = width;
+      wall.height = height;
+    }
+    PixelBox boxes[RELDISP_SCENE_MAX_FIGURES];
+    for (int i = 0; i < n; i++)
+      boxes[i] = figure_pixels(cam, placed[i], width, height);
+    // The figures a pixel may show (a bit each); casting only those gives
+    // the same samples as casting all of them.
+    auto candidates_at = [&](int x, int y) {
+      unsigned bits = 0;
+      for (int i = 0; i < n; i++)
+        if (x >= boxes[i].x0 && x < boxes[i].x1 && y >= boxes[i].y0 &&
+            y < boxes[i].y1)
+          bits |= 1u << i;
+      return bits;
+    };
     for (int y = 0; y < height; y++) {
       for (int x = 0; x < width; x++) {
-        const Sample s = cast(*scene, cam, figures, n, x + 0.5, y + 0.5);
-        scene->ids[static_cast<size_t>(y) * width + x] =
-            static_cast<uint8_t>(s.id);
-        scene->values[static_cast<size_t>(y) * width + x] =
-            static_cast<float>(s.value);
+        const size_t i = static_cast<size_t>(y) * width + x;
+        const unsigned candidates = candidates_at(x, y);
+        if (!candidates) {
+          scene->ids[i] = 0;
+          scene->values[i] = wall.values[i];
+          continue;
+        }
+        const Sample s = cast(*scene, cam, figures, n, x + 0.5, y + 0.5,
+                              candidates, wall.values[i]);
+        scene->ids[i] = static_cast<uint8_t>(s.id);
+        scene->values[i] = static_cast<float>(s.value);
       }
     }
     // Supersample where the surface changes: silhouettes land at sub-pixel
@@ -452,10 +530,12 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
                           (y + 1 < height && scene->ids[i + width] != id) ||
                           (y > 0 && scene->ids[i - width] != id);
         if (!edge) continue;
+        const unsigned candidates = candidates_at(x, y);
         double sum = 0.0;
         for (double oy : kOffsetsY)
           for (double ox : kOffsetsX)
-            sum += cast(*scene, cam, figures, n, x + ox, y + oy).value;
+            sum += cast(*scene, cam, figures, n, x + ox, y + oy, candidates)
+                       .value;
         scene->values[i] = static_cast<float>(sum / 8.0);
       }
     }

@@ -66,6 +66,32 @@ foreach name, spec : example_tests
   )
 endforeach
 
+# Every example's options explain themselves in --help.
+test('examples/help', python3,
+  args : [meson.current_source_dir() / 'examples/check-help.py',
+    examples_dir / 'python/plot-distance.py',
+    examples_dir / 'python/calibrate.py',
+    examples_dir / 'python/read-disparity.py',
+    examples_dir / 'demo/reldisp_demo.py'],
+  env : {'MPLBACKEND' : 'Agg'},
+  suite : 'examples',
+)
+
+# The C example built against the build tree as the docs show, without
+# installing anything.
+uninstalled_env = environment(gst_test_env_vars)
+uninstalled_env.set('GST_REGISTRY', meson.current_build_dir() / 'uninstalled.registry')
+test('uninstalled', sh,
+  args : [meson.current_source_dir() / 'install/check-uninstalled.sh',
+    meson.project_build_root(), meson.project_source_root(),
+    meson.current_build_dir() / 'uninstalled-check'],
+  env : uninstalled_env,
+  timeout : 300,
+  suite : 'install',
+  is_parallel : false,
+  depends : [reldisp_plugin, reldisp_meta_lib, test_plugin_links],
+)
+
 # What `meson install` gives a user, checked in a temporary root.
 test('install', sh,
   args : [meson.current_source_dir() / 'install/check-install.sh',

@@ -183,10 +183,14 @@ def plot(rows, path, title):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="out", help="output folder")
-    parser.add_argument("--frames", type=int, default=360)
-    parser.add_argument("--scenario", default="walk")
-    parser.add_argument("--width", type=int, default=640)
-    parser.add_argument("--height", type=int, default=480)
+    parser.add_argument("--frames", type=int, default=360,
+                        help="frames to run (default: %(default)s)")
+    parser.add_argument("--scenario", default="walk",
+                        help="reldisptestsrc scenario (default: %(default)s)")
+    parser.add_argument("--width", type=int, default=640,
+                        help="frame width in pixels (default: %(default)s)")
+    parser.add_argument("--height", type=int, default=480,
+                        help="frame height in pixels (default: %(default)s)")
     parser.add_argument("--no-video", action="store_true",
                         help="do not write the annotated video")
     args = parser.parse_args()

@@ -41,7 +41,8 @@ def main():
                         help="the nearest object's true distance, metres")
     parser.add_argument("--after", type=float, default=1.0,
                         help="seconds of running time before calibrating")
-    parser.add_argument("--frames", type=int, default=120)
+    parser.add_argument("--frames", type=int, default=120,
+                        help="frames of the test source (default: %(default)s)")
     parser.add_argument("--pipeline", help="a launch line with a reldisp "
                         "named r")
     parser.add_argument("--check", action="store_true",

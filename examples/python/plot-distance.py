@@ -37,18 +37,31 @@ def sources(args):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--left")
-    parser.add_argument("--right")
-    parser.add_argument("--left-file")
-    parser.add_argument("--right-file")
-    parser.add_argument("--scenario", default="walk")
-    parser.add_argument("--frames", type=int, default=300)
+    parser.add_argument("--left", help="left camera device, e.g. /dev/video0 "
+                        "(with --right; default: the test source)")
+    parser.add_argument("--right", help="right camera device, e.g. /dev/video2")
+    parser.add_argument("--left-file",
+                        help="a recording of the left camera (with --right-file)")
+    parser.add_argument("--right-file",
+                        help="a recording of the right camera")
+    parser.add_argument("--scenario", default="walk",
+                        help="reldisptestsrc scenario when no camera is given "
+                        "(default: %(default)s)")
+    parser.add_argument("--frames", type=int, default=300,
+                        help="frames of the test source (default: %(default)s)")
     parser.add_argument("--seconds", type=float, default=0,
                         help="stop after this long (live cameras)")
-    parser.add_argument("--baseline", type=float, default=0.08)
-    parser.add_argument("--hfov", type=float, default=60)
-    parser.add_argument("--png", default="distance.png")
-    parser.add_argument("--csv", default="distance.csv")
+    parser.add_argument("--baseline", type=float, default=0.08,
+                        help="distance between the cameras in metres "
+                        "(default: %(default)s)")
+    parser.add_argument("--hfov", type=float, default=60,
+                        help="horizontal field of view in degrees "
+                        "(default: %(default)s)")
+    parser.add_argument("--png", default="distance.png",
+                        help="where to write the plot (default: %(default)s)")
+    parser.add_argument("--csv", default="distance.csv",
+                        help="where to write one row per frame "
+                        "(default: %(default)s)")
     parser.add_argument("--no-live", action="store_true",
                         help="no live window, only the files at the end")
     args = parser.parse_args()

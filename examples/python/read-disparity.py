@@ -35,7 +35,8 @@ META_NAME = "GstRelDispCustomMeta"
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=60)
+    parser.add_argument("--frames", type=int, default=60,
+                        help="frames of the test source (default: %(default)s)")
     parser.add_argument("--pipeline", help="a launch line with a reldisp "
                         "named r and a sink named sink")
     parser.add_argument("--expect", type=float,

@@ -121,10 +121,9 @@ G_DEFINE_TYPE_WITH_CODE (GstRelDispTestSrc, gst_reldisp_test_src,
     GST_TYPE_PUSH_SRC,
     GST_DEBUG_CATEGORY_INIT (gst_reldisp_test_src_debug, "reldisptestsrc", 0,
         "synthetic stereo camera"))
-GST_ELEMENT_REGISTER_DEFINE (reldisptestsrc, "reldisptestsrc", GST_RANK_NONE,
+    GST_ELEMENT_REGISTER_DEFINE (reldisptestsrc, "reldisptestsrc", GST_RANK_NONE,
     GST_TYPE_RELDISP_TEST_SRC)
-
-GType
+    GType
 gst_reldisp_test_src_view_get_type (void)
 {
   static GType type = 0;
@@ -172,8 +171,7 @@ static void gst_reldisp_test_src_get_property (GObject * object,
     guint prop_id, GValue * value, GParamSpec * pspec);
 static gboolean gst_reldisp_test_src_start (GstBaseSrc * src);
 static gboolean gst_reldisp_test_src_stop (GstBaseSrc * src);
-static GstCaps *gst_reldisp_test_src_fixate (GstBaseSrc * src,
-    GstCaps * caps);
+static GstCaps *gst_reldisp_test_src_fixate (GstBaseSrc * src, GstCaps * caps);
 static gboolean gst_reldisp_test_src_set_caps (GstBaseSrc * src,
     GstCaps * caps);
 static gboolean gst_reldisp_test_src_query (GstBaseSrc * src, GstQuery * query);
@@ -207,7 +205,8 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
    * Which of the two cameras this source is.
    */
   g_object_class_install_property (gobject_class, PROP_VIEW,
-      g_param_spec_enum ("view", "View", "Which camera this source is",
+      g_param_spec_enum ("view", "View",
+          "Which of the two cameras this source is (left or right)",
           GST_TYPE_RELDISP_TEST_SRC_VIEW, DEFAULT_VIEW, READY_PARAM_FLAGS));
 
   /**
@@ -216,9 +215,10 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
    * What the figure does.
    */
   g_object_class_install_property (gobject_class, PROP_SCENARIO,
-      g_param_spec_enum ("scenario", "Scenario", "What the figure does",
-          GST_TYPE_RELDISP_TEST_SRC_SCENARIO, DEFAULT_SCENARIO,
-          READY_PARAM_FLAGS));
+      g_param_spec_enum ("scenario", "Scenario",
+          "What the figures in the scene do (walk toward and away, rotate, "
+          "stand, two at once, cross)", GST_TYPE_RELDISP_TEST_SRC_SCENARIO,
+          DEFAULT_SCENARIO, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:baseline:
@@ -731,6 +731,24 @@ gst_reldisp_test_src_fill (GstPushSrc * src, GstBuffer * buffer)
   view = self->settings.view;
   post = self->settings.post_messages;
   GST_OBJECT_UNLOCK (self);
+
+  /* Live, like a camera: a frame whose time passed more than a frame period
+   * ago is gone (the camera dropped it while the pipeline was late), so
+   * the next one delivered is the one being exposed now. */
+  if (gst_base_src_is_live (GST_BASE_SRC (src))) {
+    GstClockTime now =
+        gst_element_get_current_running_time (GST_ELEMENT (self));
+
+    if (GST_CLOCK_TIME_IS_VALID (now)) {
+      guint64 current = gst_util_uint64_scale (now, fps_n, fps_d * GST_SECOND);
+
+      if (current > self->n_frames + 1) {
+        GST_DEBUG_OBJECT (self, "late: frames %" G_GUINT64_FORMAT " to %"
+            G_GUINT64_FORMAT " dropped", self->n_frames, current - 1);
+        self->n_frames = current;
+      }
+    }
+  }
 
   /* The time of a frame is fixed by its number: both views agree. */
   pts = gst_util_uint64_scale (self->n_frames, fps_d * GST_SECOND, fps_n);

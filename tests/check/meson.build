@@ -1,4 +1,5 @@
 gst_check_dep = dependency('gstreamer-check-1.0', version : gst_req)
+gst_controller_dep = dependency('gstreamer-controller-1.0', version : gst_req)
 
 # One executable per element test file, one meson test per case (run alone
 # through GST_CHECKS, in an isolated registry, with the leaks tracer).
@@ -28,6 +29,10 @@ check_suites = {
     'test_live_pipeline_runs_clean', 'test_slower_display_analyses_every_pair',
     'test_alpha_input_any_output', 'test_only_the_plugins_the_tests_use',
   ]],
+  'reldisp-properties' : ['elements/reldisp-properties.c', [
+    'test_ranges_within_the_cores_check',
+    'test_controlled_property_takes_effect', 'test_blurbs_name_units',
+  ]],
   'reldisp-objects' : ['elements/reldisp-objects.c', [
     'test_two_objects_in_message_and_meta', 'test_max_objects_and_paper_mode',
     'test_calibrate_signal', 'test_vertical_offset_estimate',
@@ -40,7 +45,8 @@ foreach name, spec : check_suites
     files(spec[0]),
     # GST_END_TEST; is gst-check's convention, an extra ';' to -Wpedantic.
     c_args : ['-UG_DISABLE_ASSERT', '-UG_DISABLE_CAST_CHECKS', '-Wno-pedantic'],
-    dependencies : [gst_check_dep, gst_video_dep, reldisp_meta_dep, libm_dep],
+    dependencies : [gst_check_dep, gst_controller_dep, gst_video_dep,
+      reldisp_meta_dep, libm_dep],
   )
   foreach case : spec[1]
     env = environment(gst_check_env_vars)

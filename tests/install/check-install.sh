@@ -43,22 +43,31 @@ flags="$(pkg-config --cflags --libs gstreamer-1.0) $(pkg-config \
 cc "$source/examples/c/print-distance.c" -o "$work/print-distance" $flags
 echo "ok: built print-distance against the installed gstreamer-reldisp-1.0"
 
-export LD_LIBRARY_PATH="$root$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+# The plugin finds its library by itself (RUNPATH), wherever the prefix
+# is: only the plugin path is set for gst-inspect-1.0.
 export GST_PLUGIN_SYSTEM_PATH_1_0=
 export GST_PLUGIN_PATH_1_0="$root$libdir/gstreamer-1.0:$system_plugins"
 export GST_REGISTRY="$work/registry.bin"
-"$work/print-distance" > "$work/print-distance.log"
-tail -n 1 "$work/print-distance.log"
-grep -q "distance" "$work/print-distance.log" || { echo "FAILED: no distance printed"; failed=1; }
-
 for element in reldisp reldisptestsrc; do
-  if gst-inspect-1.0 "$element" > "$work/inspect-$element.log" 2> "$work/inspect-$element.err" &&
+  if env -u LD_LIBRARY_PATH gst-inspect-1.0 "$element" > "$work/inspect-$element.log" 2> "$work/inspect-$element.err" &&
      [ ! -s "$work/inspect-$element.err" ]; then
-    echo "ok: gst-inspect-1.0 $element is clean"
+    echo "ok: gst-inspect-1.0 $element is clean, with no LD_LIBRARY_PATH"
   else
     echo "FAILED: gst-inspect-1.0 $element"; cat "$work/inspect-$element.err"; failed=1
   fi
 done
+# The origin is a URL, or GStreamer's own words for none given.
+origin=$(sed -n 's/^ *Origin URL *//p' "$work/inspect-reldisp.log")
+case "$origin" in
+  *://*|"Unknown package origin") echo "ok: origin URL: $origin" ;;
+  *) echo "FAILED: origin URL \"$origin\" is neither a URL nor 'Unknown package origin'"; failed=1 ;;
+esac
+
+# The application needs the library's folder (or its own RUNPATH).
+export LD_LIBRARY_PATH="$root$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+"$work/print-distance" > "$work/print-distance.log"
+tail -n 1 "$work/print-distance.log"
+grep -q "distance" "$work/print-distance.log" || { echo "FAILED: no distance printed"; failed=1; }
 
 /usr/bin/python3 - <<'PY' || failed=1
 import sys
