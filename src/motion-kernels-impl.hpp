@@ -566,6 +566,19 @@ uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
                             row_count, row_mass);
 }
 
+const Table &table() {
+  static const Table kernels = {
+      moving_blocks,
+      difference,
+      filter_row,
+      filter_column,
+      threshold_and_project,
+      filter_column_and_project,
+      project_strip,
+  };
+  return kernels;
+}
+
 }  // namespace RELDISP_KERNELS_VARIANT
 }  // namespace kernels
 }  // namespace reldisp

@@ -2,7 +2,9 @@
 //
 // The per-row loops of the motion pass, written so that the compiler
 // vectorises them (16-bit lanes); built for AVX2 and for the baseline, the
-// better one chosen at run time (motion-kernels.cpp).
+// better one chosen at run time (motion-kernels.cpp).  Each kernel's
+// signature is the type named after it below; a Table holds one
+// instruction set's kernels.
 
 #pragma once
 
@@ -30,41 +32,44 @@ inline int scaled(uint8_t value, uint16_t gain_q8) {
 // for a last block narrower than 4; the other bits of the row's words are
 // cleared.  When copy is not null, each row of cur is also copied into it,
 // at about the cost of the copy.  Returns whether any block moves.
-bool moving_blocks(const uint8_t *cur, ptrdiff_t cur_stride, const uint8_t *ref,
-                   ptrdiff_t ref_stride, uint8_t *copy, ptrdiff_t copy_stride,
-                   int rows, uint16_t gain_q8, uint32_t limit,
-                   uint32_t last_limit, uint64_t *bits, int width);
+using MovingBlocks = bool(const uint8_t *cur, ptrdiff_t cur_stride,
+                          const uint8_t *ref, ptrdiff_t ref_stride,
+                          uint8_t *copy, ptrdiff_t copy_stride, int rows,
+                          uint16_t gain_q8, uint32_t limit, uint32_t last_limit,
+                          uint64_t *bits, int width);
 
 // diff[x] = |cur[x] - ref[x] * gain|.
-void difference(const uint8_t *cur, const uint8_t *ref, uint16_t gain_q8,
-                uint8_t *diff, int width);
+using Difference = void(const uint8_t *cur, const uint8_t *ref,
+                        uint16_t gain_q8, uint8_t *diff, int width);
 
 // out[x] = (sum_k weights[k] * padded[x + k] + 32) >> 6: 1/4 grey levels.
-void filter_row(const uint8_t *padded, const uint16_t *weights, int taps,
-                int width, uint16_t *out);
+using FilterRow = void(const uint8_t *padded, const uint16_t *weights, int taps,
+                       int width, uint16_t *out);
 
 // out[x] = sum_k weights[k] * rows[k][x]: 1/256 grey levels.
-void filter_column(const uint16_t *const *rows, const uint16_t *weights,
-                   int taps, int width, uint16_t *out);
+using FilterColumn = void(const uint16_t *const *rows, const uint16_t *weights,
+                          int taps, int width, uint16_t *out);
 
 // A pixel is above when filtered > threshold, moving when also
 // raw >= raw_minimum.  Adds moving to column_count and above values to
 // column_mass, writes the mask (255 moving) when not null, returns the
 // row's moving count and stores its above mass.
-int threshold_and_project(const uint16_t *filtered, const uint8_t *raw,
-                          int width, uint16_t threshold, uint8_t raw_minimum,
-                          uint16_t *column_count, uint32_t *column_mass,
-                          uint32_t *row_mass, uint8_t *mask);
+using ThresholdAndProject = int(const uint16_t *filtered, const uint8_t *raw,
+                                int width, uint16_t threshold,
+                                uint8_t raw_minimum, uint16_t *column_count,
+                                uint32_t *column_mass, uint32_t *row_mass,
+                                uint8_t *mask);
 
 // filter_column() and threshold_and_project() in one pass, without a mask
 // and without the filtered row in memory (scratch, width entries, is used
 // only for radii without a fixed-size version).
-int filter_column_and_project(const uint16_t *const *rows,
-                              const uint16_t *weights, int taps,
-                              const uint8_t *raw, int width, uint16_t threshold,
-                              uint8_t raw_minimum, uint16_t *column_count,
-                              uint32_t *column_mass, uint32_t *row_mass,
-                              uint16_t *scratch);
+using FilterColumnAndProject = int(const uint16_t *const *rows,
+                                   const uint16_t *weights, int taps,
+                                   const uint8_t *raw, int width,
+                                   uint16_t threshold, uint8_t raw_minimum,
+                                   uint16_t *column_count,
+                                   uint32_t *column_mass, uint32_t *row_mass,
+                                   uint16_t *scratch);
 
 // A strip of a frame's difference, filtered, thresholded and projected in
 // one call: the bands along a region's edges are narrow, and row by row
@@ -92,9 +97,28 @@ struct StripInput {
 // values to column_mass[0, n) and, when row_count is not null, to
 // row_count[0, y1 - y0) and row_mass[0, y1 - y0).  Returns the moving
 // pixels.
-uint32_t project_strip(const StripInput &in, int x0, int n, int y0, int y1,
-                       uint16_t *column_count, uint32_t *column_mass,
-                       int32_t *row_count, uint32_t *row_mass);
+using ProjectStrip = uint32_t(const StripInput &in, int x0, int n, int y0,
+                              int y1, uint16_t *column_count,
+                              uint32_t *column_mass, int32_t *row_count,
+                              uint32_t *row_mass);
+
+// One instruction set's kernels; each is written once, in
+// motion-kernels-impl.hpp, compiled once per instruction set.
+struct Table {
+  MovingBlocks *moving_blocks;
+  Difference *difference;
+  FilterRow *filter_row;
+  FilterColumn *filter_column;
+  ThresholdAndProject *threshold_and_project;
+  FilterColumnAndProject *filter_column_and_project;
+  ProjectStrip *project_strip;
+};
+
+// The kernels of the baseline instruction set.
+const Table &baseline_kernels();
+// The best kernels for this processor: AVX2 where it has it (x86-64
+// builds), the baseline otherwise; chosen once.
+const Table &best_kernels();
 
 }  // namespace kernels
 }  // namespace reldisp

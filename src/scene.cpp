@@ -293,10 +293,10 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
   constexpr double kReach = kShoulderS + kArmLength + kArmRadius;
   constexpr double kTop = kShoulderY + kArmLength + kArmRadius;
   constexpr double kBottom = kShoulderY - kArmLength - kArmRadius;
-  static_assert(kTop > kHeadY + kHeadRadius && kReach > kTorsoHalfWidth &&
-                    kBottom > 0.0,
-                "the rectangle holds the head, torso and arms; legs start "
-                "at the floor");
+  static_assert(
+      kTop > kHeadY + kHeadRadius && kReach > kTorsoHalfWidth && kBottom > 0.0,
+      "the rectangle holds the head, torso and arms; legs start "
+      "at the floor");
   double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
   for (double s : {-kReach, kReach}) {
     for (double y : {0.0, kTop}) {
@@ -312,8 +312,9 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
   auto clamp_to = [](double value, int limit) {
     return static_cast<int>(std::clamp(value, 0.0, static_cast<double>(limit)));
   };
-  return {clamp_to(std::floor(u0) - 1, width), clamp_to(std::floor(v0) - 1, height),
-          clamp_to(std::ceil(u1) + 1, width), clamp_to(std::ceil(v1) + 1, height)};
+  return {
+      clamp_to(std::floor(u0) - 1, width), clamp_to(std::floor(v0) - 1, height),
+      clamp_to(std::ceil(u1) + 1, width), clamp_to(std::ceil(v1) + 1, height)};
 }
 
 double brightness_at(const ReldispSceneParams &p, double t) {
@@ -534,8 +535,8 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
         double sum = 0.0;
         for (double oy : kOffsetsY)
           for (double ox : kOffsetsX)
-            sum += cast(*scene, cam, figures, n, x + ox, y + oy, candidates)
-                       .value;
+            sum +=
+                cast(*scene, cam, figures, n, x + ox, y + oy, candidates).value;
         scene->values[i] = static_cast<float>(sum / 8.0);
       }
     }

@@ -152,11 +152,11 @@ void test_strip_matches_definition() {
                                {12, 16, 20, 21}};
       for (const auto &s : strips) {
         const Projection want = reference(in, s[0], s[1], s[2], s[3]);
-        expect_equal(
-            run(reldisp::kernels::project_strip, in, s[0], s[1], s[2], s[3]),
-            want);
-        expect_equal(run(reldisp::kernels::baseline::project_strip, in, s[0],
-                         s[1], s[2], s[3]),
+        expect_equal(run(reldisp::kernels::best_kernels().project_strip, in,
+                         s[0], s[1], s[2], s[3]),
+                     want);
+        expect_equal(run(reldisp::kernels::baseline_kernels().project_strip, in,
+                         s[0], s[1], s[2], s[3]),
                      want);
         checked++;
         with_moving += want.moving > 0;
@@ -191,11 +191,9 @@ std::vector<uint64_t> moving_blocks_reference(const std::vector<uint8_t> &cur,
 }
 
 void test_moving_blocks_match_definition() {
-  using Kernel = bool (*)(const uint8_t *, ptrdiff_t, const uint8_t *,
-                          ptrdiff_t, uint8_t *, ptrdiff_t, int, uint16_t,
-                          uint32_t, uint32_t, uint64_t *, int);
-  const Kernel kernels[] = {reldisp::kernels::moving_blocks,
-                            reldisp::kernels::baseline::moving_blocks};
+  using Kernel = reldisp::kernels::MovingBlocks *;
+  const Kernel kernels[] = {reldisp::kernels::best_kernels().moving_blocks,
+                            reldisp::kernels::baseline_kernels().moving_blocks};
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> level(0, 255), step(-30, 30);
   int checked = 0, some_moving = 0, some_still = 0;

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// The coarse pass and what is made of it: which 4x4 blocks of a frame move
+// (their summed |difference| against the reference is above a limit), kept
+// as bits, 64 blocks to a word; the blocks grown and joined into connected
+// components; and the moving-block area inside a pixel rectangle.
+
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "frame-pair.hpp"
+#include "motion-kernels.hpp"
+
+namespace reldisp {
+
+// Side of the coarse pass's blocks, in pixels.
+constexpr int kBlockSize = 4;
+
+// The label of a block that belongs to no component.
+constexpr uint16_t kNoLabel = 0xffff;
+
+// A connected set of grown moving blocks: its box in blocks, [x0, x1) x
+// [y0, y1), and the box of the moving blocks themselves inside it.
+struct BlockComponent {
+  int x0, y0, x1, y1;
+  int active_x0, active_y0, active_x1, active_y1;
+  void take_in(const BlockComponent &o);
+};
+
+class BlockGrid {
+ public:
+  // Marks the blocks of pair that move: block sums of |cur - ref * gain|
+  // above block_threshold per pixel.  When copy is not null, cur is copied
+  // into it (width x height, packed) on the way, at about the cost of the
+  // copy.
+  void mark_moving(const FramePair &pair, uint16_t gain_q8,
+                   double block_threshold, uint8_t *copy);
+
+  // Grows the moving blocks by merge_blocks (joining the parts of one
+  // mover), and makes the connected components of what is grown; those
+  // sharing columns are one.  With single_region everything is one.
+  void find_components(int merge_blocks, bool single_region);
+
+  const std::vector<BlockComponent> &components() const { return components_; }
+  int blocks_x() const { return blocks_x_; }
+  int blocks_y() const { return blocks_y_; }
+
+  // labels[by * blocks_x + bx]: the component of each block (kNoLabel for
+  // none, kNoLabel - 1 for any beyond it).
+  void label_blocks(std::vector<uint16_t> &labels) const;
+
+  // The area of every component's moving blocks in the pixel box
+  // [x0, x1) x [y0, y1) given as {x0, x1, y0, y1}.
+  uint64_t moving_block_area(const int (&rect)[4]) const;
+  // The same for component label's moving blocks only, in each of n_rects
+  // (at most two) boxes, in one walk over its runs.
+  void moving_block_areas(int label, const int (*rects)[4], int n_rects,
+                          uint64_t *areas) const;
+
+ private:
+  struct Run {
+    int y, x0, x1;  // [x0, x1) in blocks
+    int parent;
+  };
+  const uint64_t *moving_row(int by) const {
+    return moving_bits_.data() + static_cast<size_t>(by) * block_words_;
+  }
+
+  const kernels::Table &kernels_ = kernels::best_kernels();
+  int blocks_x_ = 0;
+  int blocks_y_ = 0;
+  int block_words_ = 0;  // 64-bit words per row of blocks
+  // The moving blocks as bits, 64 to a word, a row of blocks at a time.
+  std::vector<uint64_t> moving_bits_;
+  std::vector<uint8_t> row_moves_;  // per block row: any block moves
+  // The moving blocks grown along rows and columns; scratch for the
+  // growing.
+  std::vector<uint64_t> row_bits_;
+  std::vector<uint64_t> grown_bits_;
+  std::vector<uint64_t> shift_scratch_;
+  std::vector<Run> runs_;
+  std::vector<int> run_component_;
+  std::vector<int> scratch_index_;
+  std::vector<int> scratch_merge_;
+  std::vector<int> scratch_renumber_;
+  std::vector<BlockComponent> components_;
+};
+
+}  // namespace reldisp
