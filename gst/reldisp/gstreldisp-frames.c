@@ -191,8 +191,7 @@ canvas_of_frame (GstVideoFrame * frame, ReldispCanvas * canvas)
 
     for (offset = GST_VIDEO_FORMAT_INFO_POFFSET (finfo, comp);
         offset >= 0 && offset < plane->sample_size && offset < 4 &&
-        pstride > 0;
-        offset += pstride)
+        pstride > 0; offset += pstride)
       plane->channels[offset] = channel_of_component (finfo, comp);
   }
 }
@@ -359,6 +358,25 @@ gst_reldisp_unmap_inputs (GstRelDispInputs * in)
       gst_video_frame_unmap (&in->frames[c]);
     in->mapped[c] = FALSE;
   }
+}
+
+/* The motion masks for output=motion, width x height each. */
+GstFlowReturn
+gst_reldisp_ensure_masks (GstRelDisp * self, gint width, gint height)
+{
+  GstRelDispState *state = &self->state;
+  gint c;
+
+  for (c = 0; c < 2; c++) {
+    if (!gst_reldisp_ensure_scratch (&state->mask[c], &state->mask_size[c],
+            (gsize) width * height)) {
+      GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT,
+          ("Out of memory for the motion masks"),
+          ("g_try_malloc() of %dx%d bytes failed", width, height));
+      return GST_FLOW_ERROR;
+    }
+  }
+  return GST_FLOW_OK;
 }
 
 /* After the core was given the fresh frames, whatever the outcome: it may

@@ -117,13 +117,20 @@ typedef struct
   gint width, height;
 } GstRelDispInputs;
 
-/* gstreldisp.c */
+/* gstreldisp-caps.c: the negotiation vfuncs, and the cameras' sizes. */
 gboolean gst_reldisp_get_input_sizes (GstRelDisp * self, gint widths[2],
     gint heights[2]);
 gboolean gst_reldisp_get_negotiated_sizes (GstRelDisp * self, gint widths[2],
     gint heights[2]);
 void gst_reldisp_post_size_mismatch (GstRelDisp * self, const gchar * where,
     gint widths[2], gint heights[2]);
+GstCaps *gst_reldisp_update_caps (GstVideoAggregator * vagg, GstCaps * caps);
+void gst_reldisp_find_best_format (GstVideoAggregator * vagg,
+    GstCaps * downstream_caps, GstVideoInfo * best_info,
+    gboolean * at_least_one_alpha);
+gboolean gst_reldisp_sink_query (GstAggregator * agg, GstAggregatorPad * pad,
+    GstQuery * query);
+GstCaps *gst_reldisp_fixate_src_caps (GstAggregator * agg, GstCaps * caps);
 
 /* gstreldisp-frames.c */
 gboolean gst_reldisp_ensure_scratch (guint8 ** data, gsize * size,
@@ -131,6 +138,8 @@ gboolean gst_reldisp_ensure_scratch (guint8 ** data, gsize * size,
 GstFlowReturn gst_reldisp_read_inputs (GstRelDisp * self,
     GstRelDispInputs * in);
 void gst_reldisp_unmap_inputs (GstRelDispInputs * in);
+GstFlowReturn gst_reldisp_ensure_masks (GstRelDisp * self, gint width,
+    gint height);
 void gst_reldisp_keep_inputs (GstRelDispState * state, GstRelDispInputs * in);
 void gst_reldisp_release_kept_frames (GstRelDispState * state);
 void gst_reldisp_free_state (GstRelDispState * state);
@@ -148,6 +157,9 @@ void gst_reldisp_summary_add (GstRelDispSummary * sum,
     const ReldispResult * result, const GstRelDispTimes * times);
 GstStructure *gst_reldisp_structure_of_summary (const GstRelDispSummary * sum,
     const ReldispParams * params, GstClockTime stream_time);
+GstStructure *gst_reldisp_report (GstRelDisp * self, GstBuffer * outbuf,
+    const GstRelDispSettings * settings, const ReldispResult * result,
+    const GstRelDispTimes * times, gboolean has_distance);
 void gst_reldisp_attach_metas (GstBuffer * outbuf,
     const ReldispResult * result, const gint offsets[2],
     gboolean has_distance, const GstStructure * mirror);

@@ -17,6 +17,9 @@
 
 #include "gstreldisp-private.h"
 
+GST_DEBUG_CATEGORY_EXTERN (gst_reldisp_debug);
+#define GST_CAT_DEFAULT gst_reldisp_debug
+
 static void
 box_of_motion (const ReldispCameraMotion * m, gdouble box[4])
 {
@@ -394,4 +397,66 @@ gst_reldisp_attach_metas (GstBuffer * outbuf, const ReldispResult * result,
     gst_structure_set_name (s, "reldisp");
     gst_structure_foreach (mirror, copy_field, s);
   }
+}
+
+/* The metas on the output buffer, and the message to post for this frame
+ * (NULL for none): the frame's own, or a summary at the end of an
+ * interval. */
+GstStructure *
+gst_reldisp_report (GstRelDisp * self, GstBuffer * outbuf,
+    const GstRelDispSettings * settings, const ReldispResult * result,
+    const GstRelDispTimes * times, gboolean has_distance)
+{
+  GstRelDispSummary *sum = &self->state.summary;
+  GstStructure *structure, *message = NULL;
+  GstClockTime elapsed;
+  gint offsets[2];
+
+  if (!self->state.alignment_warned &&
+      gst_reldisp_vertical_offset_to_set (result, &settings->params)) {
+    const ReldispAlignment *alignment = &result->alignment;
+
+    /* Once per run: every object stays invalid until it is set. */
+    self->state.alignment_warned = TRUE;
+    GST_ELEMENT_WARNING (self, STREAM, FAILED,
+        ("The cameras are not level: the left picture lies %.1f px lower "
+            "than the right one, more than vertical-tolerance (%.1f px) "
+            "allows, so nothing is measured. Set vertical-offset=%.1f or "
+            "straighten the cameras.", alignment->vertical_offset,
+            settings->params.vertical_tolerance,
+            alignment->vertical_offset),
+        ("vertical-offset-estimate %.2f px from %u samples, vertical-offset "
+            "%.2f", alignment->vertical_offset,
+            alignment->vertical_offset_samples,
+            settings->params.vertical_offset));
+  }
+  gst_reldisp_view_offsets (settings->output, result->width, offsets);
+  structure = gst_reldisp_structure_of_result (result, times, has_distance);
+  gst_reldisp_attach_metas (outbuf, result, offsets, has_distance, structure);
+
+  if (settings->message_interval == 0) {
+    if (settings->post_messages)
+      return structure;
+    gst_structure_free (structure);
+    return NULL;
+  }
+  gst_structure_free (structure);
+
+  gst_reldisp_summary_add (sum, result, times);
+  if (!GST_CLOCK_TIME_IS_VALID (times->running_time) ||
+      !GST_CLOCK_TIME_IS_VALID (sum->first_running_time))
+    return NULL;
+  elapsed = times->running_time - sum->first_running_time +
+      (GST_CLOCK_TIME_IS_VALID (times->duration) ? times->duration : 0);
+  if (elapsed < settings->message_interval)
+    return NULL;
+  if (settings->post_messages) {
+    GstSegment *segment = &GST_AGGREGATOR_PAD (GST_AGGREGATOR_SRC_PAD
+        (self))->segment;
+
+    message = gst_reldisp_structure_of_summary (sum, &settings->params,
+        gst_segment_to_stream_time (segment, GST_FORMAT_TIME, sum->first_pts));
+  }
+  gst_reldisp_summary_reset (sum);
+  return message;
 }

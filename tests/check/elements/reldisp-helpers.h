@@ -244,4 +244,55 @@ count_roi (GstBuffer * buf, const gchar * type)
   return n;
 }
 
+/* Runs a pipeline to EOS (at most 60 s between messages); any error fails
+ * the test.  on_element is handed every element message's structure,
+ * on_warning every warning's text, with data (either may be NULL). */
+static G_GNUC_UNUSED void
+run_pipeline_to_eos (GstElement * pipeline,
+    void (*on_element) (const GstStructure * s, gpointer data),
+    void (*on_warning) (const gchar * text, gpointer data), gpointer data)
+{
+  GstBus *bus = gst_element_get_bus (pipeline);
+  gboolean done = FALSE;
+
+  fail_unless (gst_element_set_state (pipeline, GST_STATE_PLAYING) !=
+      GST_STATE_CHANGE_FAILURE);
+  while (!done) {
+    GstMessage *msg = gst_bus_timed_pop (bus, 60 * GST_SECOND);
+    GError *err = NULL;
+    gchar *debug = NULL;
+
+    fail_unless (msg != NULL, "no message within 60 s");
+    switch (GST_MESSAGE_TYPE (msg)) {
+      case GST_MESSAGE_ELEMENT:
+        if (on_element && gst_message_get_structure (msg))
+          on_element (gst_message_get_structure (msg), data);
+        break;
+      case GST_MESSAGE_WARNING:
+        gst_message_parse_warning (msg, &err, &debug);
+        if (on_warning) {
+          gchar *text = g_strdup_printf ("%s (%s)", err->message, debug);
+
+          on_warning (text, data);
+          g_free (text);
+        }
+        g_clear_error (&err);
+        g_free (debug);
+        break;
+      case GST_MESSAGE_ERROR:
+        gst_message_parse_error (msg, &err, &debug);
+        fail ("error: %s (%s)", err->message, debug);
+        break;
+      case GST_MESSAGE_EOS:
+        done = TRUE;
+        break;
+      default:
+        break;
+    }
+    gst_message_unref (msg);
+  }
+  gst_element_set_state (pipeline, GST_STATE_NULL);
+  gst_object_unref (bus);
+}
+
 #endif /* RELDISP_TEST_HELPERS_H */

@@ -5,11 +5,7 @@
  * the alignment estimates.
  */
 
-#include <math.h>
-#include <string.h>
-
-#include <gst/check/gstcheck.h>
-#include <gst/reldisp/reldisp.h>
+#include "reldisp-helpers.h"
 
 static gchar *
 stereo_pipeline (const gchar * scenario, const gchar * src_extra,
@@ -28,52 +24,19 @@ stereo_pipeline (const gchar * scenario, const gchar * src_extra,
 /* The text of the last warning run_pipeline() saw (NULL: none). */
 static gchar *last_warning;
 
+static void
+keep_warning (const gchar * text, G_GNUC_UNUSED gpointer data)
+{
+  g_free (last_warning);
+  last_warning = g_strdup (text);
+}
+
 /* Runs a pipeline to EOS, handing every element message to on_message. */
 static void
 run_pipeline (GstElement * pipeline,
     void (*on_message) (const GstStructure * s, gpointer data), gpointer data)
 {
-  GstBus *bus = gst_element_get_bus (pipeline);
-  gboolean done = FALSE;
-
-  fail_unless (gst_element_set_state (pipeline, GST_STATE_PLAYING) !=
-      GST_STATE_CHANGE_FAILURE);
-  while (!done) {
-    GstMessage *msg = gst_bus_timed_pop (bus, 60 * GST_SECOND);
-
-    fail_unless (msg != NULL, "no message within 60 s");
-    switch (GST_MESSAGE_TYPE (msg)) {
-      case GST_MESSAGE_ELEMENT:
-        if (on_message)
-          on_message (gst_message_get_structure (msg), data);
-        break;
-      case GST_MESSAGE_ERROR:{
-        GError *err = NULL;
-        gchar *debug = NULL;
-
-        gst_message_parse_error (msg, &err, &debug);
-        fail ("error: %s (%s)", err->message, debug);
-        break;
-      }
-      case GST_MESSAGE_WARNING:{
-        GError *err = NULL;
-
-        gst_message_parse_warning (msg, &err, NULL);
-        g_free (last_warning);
-        last_warning = g_strdup (err->message);
-        g_error_free (err);
-        break;
-      }
-      case GST_MESSAGE_EOS:
-        done = TRUE;
-        break;
-      default:
-        break;
-    }
-    gst_message_unref (msg);
-  }
-  gst_element_set_state (pipeline, GST_STATE_NULL);
-  gst_object_unref (bus);
+  run_pipeline_to_eos (pipeline, on_message, keep_warning, data);
 }
 
 typedef struct
@@ -132,8 +95,7 @@ count_objects (const GstStructure * s, gpointer data)
 }
 
 static GstPadProbeReturn
-check_meta (G_GNUC_UNUSED GstPad * pad, GstPadProbeInfo * info,
-    gpointer data)
+check_meta (G_GNUC_UNUSED GstPad * pad, GstPadProbeInfo * info, gpointer data)
 {
   GstBuffer *buf = GST_PAD_PROBE_INFO_BUFFER (info);
   GstRelDispMeta *meta = gst_buffer_get_reldisp_meta (buf);

@@ -5,8 +5,7 @@
  * an output without, and the plugins the tests themselves load.
  */
 
-#include <gst/check/gstcheck.h>
-#include <gst/video/video.h>
+#include "reldisp-helpers.h"
 
 #define FPS 30
 
@@ -25,66 +24,37 @@ seen_clear (Seen * seen)
   g_free (seen->first_warning);
 }
 
-/* Runs a pipeline to EOS, counting reldisp messages and warnings; any error
- * fails the test. */
+static void
+count_message (const GstStructure * s, gpointer data)
+{
+  Seen *seen = data;
+  gboolean valid = FALSE;
+
+  if (!gst_structure_has_name (s, "reldisp"))
+    return;
+  seen->messages++;
+  seen->analysed += g_str_equal (gst_structure_get_string (s, "state"),
+      "analysed");
+  gst_structure_get_boolean (s, "valid", &valid);
+  seen->valid += valid;
+}
+
+static void
+count_warning (const gchar * text, gpointer data)
+{
+  Seen *seen = data;
+
+  if (!seen->first_warning)
+    seen->first_warning = g_strdup (text);
+  seen->warnings++;
+}
+
+/* Runs a pipeline to EOS, counting reldisp messages and warnings. */
 static void
 run_to_eos (GstElement * pipeline, Seen * seen)
 {
-  GstBus *bus = gst_element_get_bus (pipeline);
-  gboolean done = FALSE;
-
   memset (seen, 0, sizeof (*seen));
-  fail_unless (gst_element_set_state (pipeline, GST_STATE_PLAYING) !=
-      GST_STATE_CHANGE_FAILURE);
-  while (!done) {
-    GstMessage *msg = gst_bus_timed_pop (bus, 60 * GST_SECOND);
-    const GstStructure *s;
-
-    fail_unless (msg != NULL, "no message within 60 s");
-    switch (GST_MESSAGE_TYPE (msg)) {
-      case GST_MESSAGE_ELEMENT:
-        s = gst_message_get_structure (msg);
-        if (s && gst_structure_has_name (s, "reldisp")) {
-          gboolean valid = FALSE;
-
-          seen->messages++;
-          seen->analysed += g_str_equal (gst_structure_get_string (s,
-                  "state"), "analysed");
-          gst_structure_get_boolean (s, "valid", &valid);
-          seen->valid += valid;
-        }
-        break;
-      case GST_MESSAGE_WARNING:{
-        GError *err = NULL;
-        gchar *debug = NULL;
-
-        gst_message_parse_warning (msg, &err, &debug);
-        if (!seen->first_warning)
-          seen->first_warning = g_strdup_printf ("%s (%s)", err->message,
-              debug);
-        seen->warnings++;
-        g_clear_error (&err);
-        g_free (debug);
-        break;
-      }
-      case GST_MESSAGE_ERROR:{
-        GError *err = NULL;
-        gchar *debug = NULL;
-
-        gst_message_parse_error (msg, &err, &debug);
-        fail ("error: %s (%s)", err->message, debug);
-        break;
-      }
-      case GST_MESSAGE_EOS:
-        done = TRUE;
-        break;
-      default:
-        break;
-    }
-    gst_message_unref (msg);
-  }
-  gst_element_set_state (pipeline, GST_STATE_NULL);
-  gst_object_unref (bus);
+  run_pipeline_to_eos (pipeline, count_message, count_warning, seen);
 }
 
 static GstElement *

@@ -74,8 +74,7 @@ GST_START_TEST (test_ranges_within_the_cores_check)
       contents = g_strdup_value_contents (&value);
       what = g_strdup_printf ("%s=%s", pspec->name, contents);
       g_free (contents);
-      g_object_set_property (G_OBJECT (st.left->element), pspec->name,
-          &value);
+      g_object_set_property (G_OBJECT (st.left->element), pspec->name, &value);
       stereo_set_caps (&st, "GRAY8", "GRAY8", WIDTH, HEIGHT, 30, 30);
       for (i = 0; i < 3; i++) {
         push_pair (&st, i, GST_VIDEO_FORMAT_GRAY8, GST_VIDEO_FORMAT_GRAY8);
