@@ -34,6 +34,8 @@ struct _ReldispAnalyzer {
   reldisp::ObjectTracker tracker;
   bool have_time = false;
   int64_t reference_time = 0;
+  // When each camera's reference frame was exposed (ns).
+  int64_t reference_exposure[2] = {0, 0};
   // The nearest valid object's recent disparities (the same id, oldest
   // first), for calibration.
   bool have_nearest = false;
@@ -53,6 +55,9 @@ constexpr double kPi = 3.14159265358979323846;
 // many recent frames (half a second at 30 frames per second): steadier than
 // one frame, and still the object where it stands now.
 constexpr size_t kCalibrationFrames = 15;
+
+// Cameras further apart in time than this are not one stereo pair.
+constexpr int64_t kMaxTimeOffsetNs = 1000000000;
 
 reldisp::MotionSettings motion_settings(const ReldispParams &p) {
   return {p.blur_sigma,    p.threshold, p.noise_factor,   p.min_pixels,
@@ -106,6 +111,9 @@ const char *check_params(const ReldispParams &p) {
     return "smoothing must be between 0 (off) and 60 seconds";
   if (!finite_in(p.smoothing_beta, 0.0, 100.0))
     return "smoothing_beta must be between 0 and 100";
+  if (p.time_offset_ns < -kMaxTimeOffsetNs ||
+      p.time_offset_ns > kMaxTimeOffsetNs)
+    return "time_offset_ns must be between -1 s and 1 s";
   return nullptr;
 }
 
@@ -194,7 +202,7 @@ ReldispCameraMotion region_motion(const ReldispCameraMotion &camera,
 // Pairs the cameras' regions into objects, follows them, and orders them
 // nearest valid first.
 void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
-                  ReldispResult *result) {
+                  const reldisp::ExposureTimes &times, ReldispResult *result) {
   const ReldispParams &p = a->params;
   int pieces_left[RELDISP_MAX_OBJECTS] = {0};
   int pieces_right[RELDISP_MAX_OBJECTS] = {0};
@@ -232,7 +240,8 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
       pieces_right[n - 1] = m.right_count;
     }
   }
-  a->tracker.update(p, width, timestamp, result->objects, n, result->alignment);
+  result->skew_ns = a->tracker.update(p, width, timestamp, times,
+                                      result->objects, n, result->alignment);
   // Nearest valid first; the pieces follow their objects.
   int order[RELDISP_MAX_OBJECTS];
   for (uint32_t k = 0; k < n; k++) order[k] = static_cast<int>(k);
@@ -280,11 +289,12 @@ ReldispStatus fail(ReldispAnalyzer *a, ReldispStatus status,
   return status;
 }
 
+// exposures: when each frame was exposed (ns), as their timestamps give it.
 ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
                       const ReldispPlane *right, int64_t timestamp,
-                      uint8_t *left_mask, int left_mask_stride,
-                      uint8_t *right_mask, int right_mask_stride,
-                      ReldispResult *result) {
+                      const int64_t exposures[2], uint8_t *left_mask,
+                      int left_mask_stride, uint8_t *right_mask,
+                      int right_mask_stride, ReldispResult *result) {
   std::memset(result, 0, sizeof(*result));
   result->timestamp_ns = timestamp;
   result->state = RELDISP_FRAME_STALE;
@@ -346,6 +356,7 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     for (int c = 0; c < 2; c++) {
       a->cameras[c].reset();
       a->cameras[c].store_reference(*frames[c], borrow);
+      a->reference_exposure[c] = exposures[c];
       clear_mask(masks[c], mask_strides[c], width, height);
     }
   } else {
@@ -358,7 +369,13 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
       a->cameras[c].analyse(*frames[c], settings, borrow, result->cameras[c],
                             a->regions[c], masks[c], mask_strides[c]);
     }
-    find_objects(a, width, timestamp, result);
+    reldisp::ExposureTimes times;
+    for (int c = 0; c < 2; c++) {
+      times.current[c] = exposures[c] * 1e-9;
+      times.reference[c] = a->reference_exposure[c] * 1e-9;
+      a->reference_exposure[c] = exposures[c];
+    }
+    find_objects(a, width, timestamp, times, result);
   }
   a->have_time = timestamp >= 0;
   a->reference_time = timestamp;
@@ -509,6 +526,8 @@ void reldisp_params_init_defaults(ReldispParams *params) {
   params->smoothing = 0.0;
   params->smoothing_beta = 0.02;
   params->separate_objects = 1;
+  params->time_offset_ns = 0;
+  params->estimate_time_offset = 1;
 }
 
 ReldispStatus reldisp_params_validate(const ReldispParams *params,
@@ -588,10 +607,42 @@ ReldispStatus reldisp_analyzer_process_with_masks(
     status = fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
   else
     status = guarded(analyzer, [&] {
-      return process(analyzer, left, right, timestamp_ns, left_mask,
+      const int64_t exposures[2] = {timestamp_ns, timestamp_ns};
+      return process(analyzer, left, right, timestamp_ns, exposures, left_mask,
                      left_mask_stride, right_mask, right_mask_stride, result);
     });
   return keep_replaced_frames(analyzer, left, right, status);
+}
+
+ReldispStatus reldisp_analyzer_process_cameras(ReldispAnalyzer *analyzer,
+                                               const ReldispCameraFrame *left,
+                                               const ReldispCameraFrame *right,
+                                               int64_t timestamp_ns,
+                                               ReldispResult *result) {
+  if (!analyzer) return RELDISP_ERROR_INVALID_ARGUMENT;
+  if (!left || !right)
+    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT,
+                "a camera frame is NULL (pass one with plane NULL for no "
+                "new frame)");
+  if (!result)
+    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
+  const int64_t left_time =
+      left->exposure_ns >= 0 ? left->exposure_ns : timestamp_ns;
+  const int64_t right_time =
+      right->exposure_ns >= 0 ? right->exposure_ns : timestamp_ns;
+  // Without times, both are taken to expose together.
+  const bool timed = left_time >= 0 && right_time >= 0;
+  const int64_t exposures[2] = {timed ? left_time : 0, timed ? right_time : 0};
+  if (exposures[1] - exposures[0] < -kMaxTimeOffsetNs ||
+      exposures[1] - exposures[0] > kMaxTimeOffsetNs)
+    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT,
+                "the two frames' exposure times are more than 1 s apart");
+  const ReldispStatus status = guarded(analyzer, [&] {
+    return process(analyzer, left->plane, right->plane, timestamp_ns, exposures,
+                   left->mask, left->mask_stride, right->mask,
+                   right->mask_stride, result);
+  });
+  return keep_replaced_frames(analyzer, left->plane, right->plane, status);
 }
 
 ReldispStatus reldisp_analyzer_set_frame_keeping(ReldispAnalyzer *analyzer,

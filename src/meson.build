@@ -7,6 +7,7 @@ reldisp_core_sources = files(
   'motion-profile.cpp',
   'noise-estimate.cpp',
   'objects.cpp',
+  'time-offset.cpp',
   'motion-kernels.cpp',
   'motion-kernels-baseline.cpp',
 )

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "camera-motion.hpp"
@@ -37,6 +40,22 @@ constexpr double kDisparityGatePixels = 3.0;
 constexpr double kDisparityGateFraction = 0.25;
 
 constexpr double kDisparitySpeedGain = 0.2;
+
+// A time offset estimate is used only when it is beyond both (s, and
+// standard errors): below them the correction is within the noise.
+constexpr double kMinimumAppliedOffset = 1e-3;
+constexpr double kOffsetSignificance = 3.0;
+// A skew correction less certain than this (px) refuses the pair.
+constexpr double kMaximumSkewUncertainty = 1.0;
+// The largest skew between two cameras of one frame rate: a frame (s).
+constexpr double kPlausibleSkew = 1.0 / 30.0;
+// An object's extremities are followed through this many frames unseen.
+constexpr int kFollowedThroughMisses = 2;
+// A skew below this (s) needs no known speed.
+constexpr double kNegligibleSkew = 1e-3;
+// The estimator's samples are those whose speed held within what a skew of
+// this much (s) would turn into kMaximumSkewUncertainty: steady motion.
+constexpr double kEstimatorSkewScale = 0.025;
 
 // A track not seen for this long has left (or stopped moving).
 constexpr double kTrackLifetimeSeconds = 2.5;
@@ -326,9 +345,103 @@ void ObjectTracker::refresh_far_movers(const ReldispObject *objects,
   alignment.far_disparity = v[at];
 }
 
-void ObjectTracker::update(const ReldispParams &params, int width,
-                           int64_t timestamp, ReldispObject *objects,
-                           uint32_t n_objects, ReldispAlignment &alignment) {
+double ObjectTracker::time_offset(const ReldispParams &params) const {
+  const TimeOffsetEstimator::Estimate e = time_offset_.estimate();
+  // An estimate within its uncertainty of zero (or under a millisecond)
+  // changes nothing that matters: synchronised cameras stay as they are.
+  if (params.estimate_time_offset && e.known &&
+      std::fabs(e.offset) > std::max(kMinimumAppliedOffset,
+                                     kOffsetSignificance * e.standard_error))
+    return e.offset;
+  return params.time_offset_ns * 1e-9;
+}
+
+namespace {
+
+// A measured object's disparities once its right-camera extremities are
+// moved by so many px (the object's image speed times the cameras' skew).
+void shift_right_extremities(const ReldispParams &params, int width,
+                             double leftmost_shift, double rightmost_shift,
+                             ReldispObject &o) {
+  o.leftmost_disparity += leftmost_shift;
+  o.rightmost_disparity += rightmost_shift;
+  double sum = 0.0;
+  int pairs = 0;
+  if (o.leftmost_valid) {
+    sum += o.leftmost_disparity;
+    pairs++;
+  }
+  if (o.rightmost_valid) {
+    sum += o.rightmost_disparity;
+    pairs++;
+  }
+  if (!pairs) return;
+  o.disparity = o.raw_disparity = sum / pairs;
+  reldisp_distance_from_disparity(&params, width, o.disparity,
+                                  &o.relative_distance, &o.distance);
+}
+
+}  // namespace
+
+double ObjectTracker::follow_edges(EdgeMotion &e,
+                                   const ReldispCameraMotion &box, double time,
+                                   bool continuous, double skew) {
+  const double dt = time - e.time;
+  continuous = continuous && e.seen && dt > 0.0;
+  const double width = box.x1 - box.x0;
+  const bool same_size =
+      e.seen && std::fabs(width - e.width) <=
+                    kSameSizeFraction * std::max(width, e.width);
+  double uncertain;  // px: how far a correction by this speed may be off
+  if (continuous && e.has_speed) {
+    const double now0 = (box.x0 - e.x0) / dt, now1 = (box.x1 - e.x1) / dt;
+    // Where the box changed size (a limb started or stopped moving at one
+    // side) the side whose speed held is the object's.
+    const double now = same_size ? 0.5 * (now0 + now1)
+                       : std::fabs(now0 - e.speed) <= std::fabs(now1 - e.speed)
+                           ? now0
+                           : now1;
+    // Smoothed over two frames; the correction is trusted only while the
+    // frame's own speed stays near it (not at a turn).
+    e.previous_change = e.change;
+    e.change = std::fabs(now - e.speed);
+    e.speed = 0.5 * (e.speed + now);
+    uncertain = std::max(e.change, 0.5 * e.previous_change) * std::fabs(skew);
+  } else if (continuous && same_size) {
+    e.speed = 0.5 * ((box.x0 - e.x0) + (box.x1 - e.x1)) / dt;
+    e.change = e.previous_change = std::fabs(e.speed);
+    e.has_speed = true;
+    uncertain = e.change * std::fabs(skew);
+  } else {
+    // Not followed: its speed is not known at all.
+    e.has_speed = false;
+    e.change = e.previous_change = 0.0;
+    uncertain = std::fabs(skew) > kNegligibleSkew
+                    ? std::numeric_limits<double>::infinity()
+                    : 0.0;
+  }
+  e.x0 = box.x0;
+  e.x1 = box.x1;
+  e.width = width;
+  e.time = time;
+  e.seen = true;
+  return uncertain;
+}
+
+int64_t ObjectTracker::update(const ReldispParams &params, int width,
+                              int64_t timestamp, const ExposureTimes &times,
+                              ReldispObject *objects, uint32_t n_objects,
+                              ReldispAlignment &alignment) {
+  const double offset = time_offset(params);
+  // The right camera's exposure minus the left's, for the current frames
+  // and for the references; by the timestamps alone, and as used.
+  const double stamped[2] = {times.current[1] - times.current[0],
+                             times.reference[1] - times.reference[0]};
+  const double skews[2] = {stamped[0] + offset, stamped[1] + offset};
+  const double stamped_mean = 0.5 * (stamped[0] + stamped[1]);
+  const double skew = 0.5 * (skews[0] + skews[1]);
+  const double largest_skew =
+      std::max(std::fabs(skews[0]), std::fabs(skews[1]));
   double dt = kDefaultFrameSeconds;
   if (timestamp >= 0 && have_time_ && timestamp > last_time_)
     dt = (timestamp - last_time_) * 1e-9;
@@ -389,11 +502,22 @@ void ObjectTracker::update(const ReldispParams &params, int width,
       double cost =
           1.0 - std::max(0.0, shared) / std::max(1.0, std::max(m.w, t.width));
       if (t.has_disparity) {
+        // The track's disparity is brought to the left camera's instant;
+        // the measurement is not yet.
+        const EdgeMotion &e = t.edges[skew >= 0.0 ? 1 : 0];
+        const double md = m.d + (e.has_speed ? e.speed : t.vx) * skew;
+        // Free-running cameras whose offset is not known yet: a change of
+        // speed (a turn) changes the disparity by the change times the
+        // skew, up to a frame's worth, as much as the box moved against
+        // the prediction.
+        const double turn =
+            std::fabs(m.x - t.x) * std::min(1.0, kPlausibleSkew / dt);
         const double gate_d =
             std::max(kDisparityGatePixels,
                      kDisparityGateFraction *
-                         std::max(std::fabs(m.d), std::fabs(t.disparity)));
-        const double dd = std::fabs(m.d - t.disparity);
+                         std::max(std::fabs(md), std::fabs(t.disparity))) +
+            turn;
+        const double dd = std::fabs(md - t.disparity);
         if (dd > gate_d) continue;
         cost += dd / gate_d;
       }
@@ -454,6 +578,43 @@ void ObjectTracker::update(const ReldispParams &params, int width,
     t.y = m.y;
     t.width = m.w;
     t.height = m.h;
+    // Each view's extremities followed over the last frame; the pair is
+    // brought to one instant by the speed of the view that exposed later,
+    // moved back in time by the skew: its own recent motion (a turn it has
+    // begun included), not a prediction from the other view.
+    // Followed through a frame or two unseen (a frame where the cameras'
+    // regions did not pair), over the time since.
+    const bool continuous = t.age > 0 && t.missed <= kFollowedThroughMisses;
+    double uncertainties[2];
+    for (int c = 0; c < 2; c++)
+      uncertainties[c] =
+          follow_edges(t.edges[c], c == 0 ? o.left : o.right, times.current[c],
+                       continuous, largest_skew);
+    const int later = skew >= 0.0 ? 1 : 0;
+    const EdgeMotion &moved = t.edges[later];
+    // Where the correction is not known to a pixel (a turn, a track just
+    // begun), the pair is refused rather than guessed.
+    if (o.valid && uncertainties[later] > kMaximumSkewUncertainty) {
+      o.valid = o.leftmost_valid = o.rightmost_valid = 0;
+      o.disparity = o.raw_disparity = 0.0;
+    }
+    if (o.valid && moved.has_speed) {
+      // A steady speed tells the offset too (the estimator's samples).
+      const EdgeMotion &left = t.edges[0];
+      if (left.has_speed &&
+          std::max(left.change, left.previous_change) * kEstimatorSkewScale <
+              kMaximumSkewUncertainty)
+        time_offset_.add(t.id, left.speed, o.raw_disparity, stamped_mean);
+      // The right frames exposed skew later: the object had moved on by
+      // speed * skew there, which reads as that much less disparity.  The
+      // leading extremity comes from the current frames, the trailing one
+      // from the references.
+      const double v = moved.speed;
+      if (skews[0] != 0.0 || skews[1] != 0.0)
+        shift_right_extremities(params, width,
+                                v * (v >= 0.0 ? skews[1] : skews[0]),
+                                v * (v >= 0.0 ? skews[0] : skews[1]), o);
+    }
     if (o.valid) {
       if (t.has_disparity) {
         // An outlier (one extremity off for a frame) moves the track's
@@ -515,6 +676,11 @@ void ObjectTracker::update(const ReldispParams &params, int width,
       vertical_offsets_.begin(),
       vertical_offsets_.begin() + static_cast<ptrdiff_t>(held)));
   refresh_far_movers(objects, n_objects, alignment);
+  const TimeOffsetEstimator::Estimate e = time_offset_.estimate();
+  alignment.time_offset_known = e.known;
+  alignment.time_offset_estimate_ns = std::llround(e.offset * 1e9);
+  alignment.time_offset_samples = e.samples;
+  return std::llround(skews[0] * 1e9);
 }
 
 }  // namespace reldisp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "reldisp-core.h"
+#include "time-offset.hpp"
 
 namespace reldisp {
 
@@ -45,17 +46,40 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
                                        const ReldispRegion *left, int n_left,
                                        const ReldispRegion *right, int n_right);
 
+// When each camera's two differenced frames were exposed, by their
+// timestamps (s): the extremities of a moving object come from both, the
+// leading edge from the current frame, the trailing one from the
+// reference.
+struct ExposureTimes {
+  double current[2];  // per camera (ReldispCamera)
+  double reference[2];
+};
+
 class ObjectTracker {
  public:
   void reset();
-  // Gives each object of the frame an id and, when smoothing is on, its
-  // smoothed disparity (and the distances from it), then updates the
-  // alignment estimates.
-  void update(const ReldispParams &params, int width, int64_t timestamp,
-              ReldispObject *objects, uint32_t n_objects,
-              ReldispAlignment &alignment);
+  // Gives each object of the frame an id, brings its right-camera
+  // extremities to the left camera's instants (the time offset added to
+  // the timestamps' skew), smooths its disparity when smoothing is on (and
+  // the distances from it), then updates the alignment estimates.  Returns
+  // the skew used between the current frames, ns.
+  int64_t update(const ReldispParams &params, int width, int64_t timestamp,
+                 const ExposureTimes &times, ReldispObject *objects,
+                 uint32_t n_objects, ReldispAlignment &alignment);
 
  private:
+  // One view's extremities of a track as last seen, and their mean speed
+  // over the last frame: what moves a view's extremities to the other
+  // view's instant.
+  struct EdgeMotion {
+    double x0, x1, width;
+    double time;             // exposure, s
+    double speed;            // px/s
+    double change;           // |change| of speed at the last frame, px/s
+    double previous_change;  // the same a frame before
+    bool has_speed;
+    bool seen;
+  };
   struct Track {
     uint32_t id;
     uint32_t age;
@@ -66,10 +90,18 @@ class ObjectTracker {
     double disparity;        // last raw disparity, px
     double disparity_speed;  // px/s
     bool has_disparity;
+    EdgeMotion edges[2];  // per camera
     OneEuroFilter smoother;
   };
   void refresh_far_movers(const ReldispObject *objects, uint32_t n_objects,
                           ReldispAlignment &alignment);
+  // Follows e to box, exposed at time (s); returns how far (px) a
+  // correction by e.speed over skew may be off.
+  static double follow_edges(EdgeMotion &e, const ReldispCameraMotion &box,
+                             double time, bool continuous, double skew);
+  // The offset to add to the timestamps' skew: the estimate once it is
+  // known and significant (when params ask for it), else the parameter.
+  double time_offset(const ReldispParams &params) const;
 
   std::vector<Track> tracks_;
   uint32_t next_id_ = 1;
@@ -81,6 +113,7 @@ class ObjectTracker {
   std::vector<double> far_disparities_;  // a ring of recent disparities
   size_t far_next_ = 0;
   uint32_t far_samples_ = 0;
+  TimeOffsetEstimator time_offset_;
 };
 
 }  // namespace reldisp

@@ -137,6 +137,17 @@ typedef struct
    * how fast it opens up with speed (its beta, per px/s). */
   double smoothing;
   double smoothing_beta;
+  /* Free-running cameras: the right camera exposes this many ns later than
+   * its timestamp says, relative to the left one (within +-1 s).  Each
+   * object's right-camera extremities are brought to the left camera's
+   * instant by the object's image speed before disparities are taken, so
+   * that lateral motion does not read as depth. */
+  int64_t time_offset_ns;
+  /* Boolean, default on: once the offset has been estimated from the data
+   * (ReldispAlignment.time_offset_known) and differs from zero beyond its
+   * uncertainty, that estimate is used instead of time_offset_ns.  Off,
+   * time_offset_ns is used as it is (set or locked by the user). */
+  int estimate_time_offset;
 } ReldispParams;
 
 typedef struct
@@ -236,6 +247,15 @@ typedef struct
   int far_known;
   double far_disparity;
   uint32_t far_samples;
+  /* How much later the right camera exposes than its timestamps say, ns:
+   * lateral motion adds a disparity of (image speed) x (offset), so the
+   * offset is the slope of the disparity against the speed within each
+   * object (regressed over the last 300 samples of objects moving sideways
+   * both ways).  Known once the speeds vary enough and it is within
+   * 1.5 ms. */
+  int time_offset_known;
+  int64_t time_offset_estimate_ns;
+  uint32_t time_offset_samples;
 } ReldispAlignment;
 
 typedef struct
@@ -253,6 +273,9 @@ typedef struct
   uint32_t n_regions[2];
   ReldispRegion regions[2][RELDISP_MAX_REGIONS];
   ReldispAlignment alignment;
+  /* The right camera's exposure minus the left camera's, ns, as used to
+   * bring their extremities to one instant (timestamps and time offset). */
+  int64_t skew_ns;
 } ReldispResult;
 
 /* What a calibration solved (see reldisp_analyzer_calibrate()). */
@@ -318,6 +341,26 @@ RELDISP_CORE_API ReldispStatus reldisp_analyzer_set_frame_keeping
 
 RELDISP_CORE_API ReldispFrameKeeping reldisp_analyzer_get_frame_keeping (const
     ReldispAnalyzer * analyzer);
+
+/* One camera's frame for reldisp_analyzer_process_cameras(). */
+typedef struct
+{
+  const ReldispPlane *plane;    /* NULL: no new frame from this camera */
+  /* When it was exposed, ns on the same clock as the other camera's
+   * (running time); -1 = at the stereo frame's timestamp. */
+  int64_t exposure_ns;
+  uint8_t *mask;                /* may be NULL, as in _process_with_masks() */
+  int mask_stride;
+} ReldispCameraFrame;
+
+/* As reldisp_analyzer_process_with_masks(), for cameras that are not
+ * synchronised: each frame with its own exposure time (free-running
+ * webcams, cameras at different rates).  timestamp_ns is the stereo
+ * frame's time, by which frames are differenced and objects tracked. */
+RELDISP_CORE_API ReldispStatus reldisp_analyzer_process_cameras
+    (ReldispAnalyzer * analyzer, const ReldispCameraFrame * left,
+    const ReldispCameraFrame * right, int64_t timestamp_ns,
+    ReldispResult * result);
 
 /* Analyse one stereo frame.  A camera with no new frame since the last call
  * is passed as NULL (see RELDISP_FRAME_STALE).  On error *result is filled

@@ -30,7 +30,11 @@ typedef enum
   RELDISP_SCENARIO_TWO,
   /* Two figures at 1.6 m and 3.2 m walking sideways in opposite
    * directions: the far one passes behind the near one. */
-  RELDISP_SCENARIO_CROSS
+  RELDISP_SCENARIO_CROSS,
+  /* One figure walking sideways across the view at 2 m, 0.8 m/s, back and
+   * forth between 0.6 m left and right of the centre, arms swinging: what
+   * free-running cameras read as depth. */
+  RELDISP_SCENARIO_SIDEWAYS
 } ReldispScenario;
 
 #define RELDISP_SCENE_MAX_FIGURES 2

@@ -245,6 +245,12 @@ int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
       out[1] = {1.2 * s, 3.2, 0.0, {b, b}};
       return 2;
     }
+    case RELDISP_SCENARIO_SIDEWAYS: {
+      // 1.2 m each way at 0.8 m/s: a turn every 1.5 s.
+      const double swing = (12 + 8 * std::sin(2 * kPi * 1.3 * t)) * kDeg;
+      out[0] = {0.6 * (2 * triangle(t / 3.0) - 1), 2.0, 0.0, {swing, swing}};
+      return 1;
+    }
   }
   return 0;
 }
@@ -393,7 +399,7 @@ const char *check_params(const ReldispSceneParams &p) {
   // Read as an int: a C caller may store any value in the enum field.
   int scenario;
   std::memcpy(&scenario, &p.scenario, sizeof(scenario));
-  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_CROSS)
+  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_SIDEWAYS)
     return "unknown scenario";
   if (!(p.baseline > 0 && p.baseline <= 10))
     return "baseline must be in (0, 10] m";

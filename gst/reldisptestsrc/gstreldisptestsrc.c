@@ -154,6 +154,9 @@ gst_reldisp_test_src_scenario_get_type (void)
     {RELDISP_SCENARIO_TWO, "Two figures at different depths", "two"},
     {RELDISP_SCENARIO_CROSS,
         "Two figures walking sideways, the far one passing behind", "cross"},
+    {RELDISP_SCENARIO_SIDEWAYS,
+        "One figure walking sideways across the view at 2 m, 0.8 m/s",
+        "sideways"},
     {0, NULL, NULL}
   };
 

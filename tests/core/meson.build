@@ -18,6 +18,9 @@ core_suites = {
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity',
   ]],
+  'timing' : ['test-timing.cpp', 300, [
+    'skew-from-timestamps', 'skew-estimated', 'different-rates',
+  ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',
   ]],
