@@ -12,6 +12,7 @@ reldisp_plugin = shared_module('gstreldisp',
   files(
     'plugin.c',
     'reldisp/gstreldisp.c',
+    'reldisp/gstreldisp-analysis.c',
     'reldisp/gstreldisp-annotate.c',
     'reldisp/gstreldisp-caps.c',
     'reldisp/gstreldisp-frames.c',

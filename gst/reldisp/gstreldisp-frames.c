@@ -301,8 +301,10 @@ gst_reldisp_read_inputs (GstRelDisp * self, GstRelDispInputs * in)
     GstVideoAggregatorPad *pad = self->pads[c];
     GstBuffer *buffer = gst_video_aggregator_pad_get_current_buffer (pad);
     GstVideoFrame *prepared = gst_video_aggregator_pad_get_prepared_frame (pad);
+    GstClockTime exposure;
 
     in->buffers[c] = buffer;
+    in->exposures[c] = -1;
     if (prepared && prepared->buffer)
       in->views[c] = prepared;
     if (!buffer || gst_buffer_get_size (buffer) == 0)
@@ -335,6 +337,12 @@ gst_reldisp_read_inputs (GstRelDisp * self, GstRelDispInputs * in)
       return GST_FLOW_ERROR;
     }
     in->fresh[c] = &in->planes[c];
+    /* v4l2src stamps each buffer with its capture time: the cameras' own
+     * instants, which free-running cameras need. */
+    exposure = gst_segment_to_running_time (&GST_AGGREGATOR_PAD (pad)->segment,
+        GST_FORMAT_TIME, GST_BUFFER_PTS (buffer));
+    in->exposures[c] = GST_CLOCK_TIME_IS_VALID (exposure) ?
+        (gint64) exposure : -1;
     in->width = in->planes[c].width;
     in->height = in->planes[c].height;
   }

@@ -111,6 +111,8 @@ typedef struct
   ReldispPlane planes[2];
   /* The planes of the cameras with a new frame; NULL for a repeat. */
   const ReldispPlane *fresh[2];
+  /* Each new frame's running time (its camera's exposure), -1 unknown. */
+  gint64 exposures[2];
   /* The converted frames to show (NULL: none, drawn black). */
   GstVideoFrame *views[2];
   GstBuffer *buffers[2];
@@ -131,6 +133,13 @@ void gst_reldisp_find_best_format (GstVideoAggregator * vagg,
 gboolean gst_reldisp_sink_query (GstAggregator * agg, GstAggregatorPad * pad,
     GstQuery * query);
 GstCaps *gst_reldisp_fixate_src_caps (GstAggregator * agg, GstCaps * caps);
+
+/* gstreldisp-analysis.c */
+GstFlowReturn gst_reldisp_check_analyzer_status (GstRelDisp * self,
+    ReldispStatus status, const gchar * call);
+GstFlowReturn gst_reldisp_analyse (GstRelDisp * self,
+    const GstRelDispSettings * settings, GstRelDispInputs * in,
+    const GstRelDispTimes * times, ReldispResult * result);
 
 /* gstreldisp-frames.c */
 gboolean gst_reldisp_ensure_scratch (guint8 ** data, gsize * size,

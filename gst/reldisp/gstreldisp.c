@@ -147,7 +147,9 @@ enum
   PROP_DISTANCE_SCALE,
   PROP_SMOOTHING,
   PROP_SMOOTHING_BETA,
-  PROP_LAST_CORE = PROP_SMOOTHING_BETA,
+  PROP_TIME_OFFSET,
+  PROP_ESTIMATE_TIME_OFFSET,
+  PROP_LAST_CORE = PROP_ESTIMATE_TIME_OFFSET,
   /* The element's own. */
   PROP_OUTPUT,
   PROP_ANNOTATE,
@@ -157,7 +159,8 @@ enum
 
 /* A property that is a field of ReldispParams: its type (G_TYPE_INT,
  * G_TYPE_UINT and G_TYPE_BOOLEAN are int fields, G_TYPE_DOUBLE a double
- * one), its range and whether it can be controlled.  The default is the
+ * one, G_TYPE_INT64 an int64_t one), its range and whether it can be
+ * controlled.  The default is the
  * core's; a test checks every range against the core's own check. */
 typedef struct
 {
@@ -360,6 +363,31 @@ static const CoreProperty core_properties[] = {
         "How fast the smoothing opens up as the disparity changes, in Hz per "
         "px/s (the One-Euro filter's beta)", G_TYPE_DOUBLE,
       FIELD (smoothing_beta), 0.0, 100.0, TRUE},
+  /**
+   * GstRelDisp:time-offset:
+   *
+   * Free-running cameras: how many nanoseconds later the right camera
+   * exposes than its buffers' timestamps say, relative to the left one.
+   * Each object's right-camera extremities are brought to the left
+   * camera's instant by the object's image speed, from the buffers'
+   * timestamps plus this.  With #GstRelDisp:estimate-time-offset the
+   * offset estimated from the motion replaces it once it is known.
+   */
+  {PROP_TIME_OFFSET, "time-offset", "Time offset",
+        "Nanoseconds the right camera exposes later than its timestamps say "
+        "(free-running cameras)", G_TYPE_INT64, FIELD (time_offset_ns),
+      -1e9, 1e9, FALSE},
+  /**
+   * GstRelDisp:estimate-time-offset:
+   *
+   * Estimate the cameras' time offset from objects moving sideways (the
+   * messages' `time-offset-estimate`) and use it once it is known and
+   * clearly not zero.  Off, #GstRelDisp:time-offset is used as it is.
+   */
+  {PROP_ESTIMATE_TIME_OFFSET, "estimate-time-offset", "Estimate time offset",
+        "Estimate the cameras' time offset from sideways motion and use it "
+        "(off: time-offset as set)", G_TYPE_BOOLEAN,
+      FIELD (estimate_time_offset), 0, 1, FALSE},
 };
 
 #undef FIELD
@@ -456,6 +484,10 @@ core_property_spec (const CoreProperty * p, const ReldispParams * defaults)
     case G_TYPE_BOOLEAN:
       return g_param_spec_boolean (p->name, p->nick, p->blurb,
           *(const gint *) field != 0, flags);
+    case G_TYPE_INT64:
+      return g_param_spec_int64 (p->name, p->nick, p->blurb,
+          (gint64) p->minimum, (gint64) p->maximum, *(const gint64 *) field,
+          flags);
     case G_TYPE_DOUBLE:
     default:
       return g_param_spec_double (p->name, p->nick, p->blurb, p->minimum,
@@ -664,6 +696,9 @@ set_core_property (ReldispParams * params, const CoreProperty * p,
     case G_TYPE_BOOLEAN:
       *(gint *) field = g_value_get_boolean (value) ? 1 : 0;
       break;
+    case G_TYPE_INT64:
+      *(gint64 *) field = g_value_get_int64 (value);
+      break;
     case G_TYPE_DOUBLE:
     default:
       *(gdouble *) field = g_value_get_double (value);
@@ -686,6 +721,9 @@ get_core_property (const ReldispParams * params, const CoreProperty * p,
       break;
     case G_TYPE_BOOLEAN:
       g_value_set_boolean (value, *(const gint *) field != 0);
+      break;
+    case G_TYPE_INT64:
+      g_value_set_int64 (value, *(const gint64 *) field);
       break;
     case G_TYPE_DOUBLE:
     default:
@@ -914,87 +952,6 @@ take_settings (GstRelDisp * self, const GstRelDispTimes * times,
   GST_OBJECT_UNLOCK (self);
 }
 
-/* Called with the analyzer lock held; on failure it names the reason. */
-static GstFlowReturn
-check_analyzer_status (GstRelDisp * self, ReldispStatus status,
-    const gchar * call)
-{
-  gchar *why;
-
-  if (status == RELDISP_OK)
-    return GST_FLOW_OK;
-  why = g_strdup (reldisp_analyzer_last_error (self->state.analyzer));
-  if (status == RELDISP_ERROR_INVALID_PARAMS)
-    /* The property ranges keep most of this from happening; the rest
-     * (min-disparity above max-disparity) is named here. */
-    GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
-        ("Invalid reldisp settings: %s", why),
-        ("%s() returned %s", call, reldisp_status_to_string (status)));
-  else
-    GST_ELEMENT_ERROR (self, STREAM, FAILED,
-        ("Could not analyse the stereo frame: %s", why),
-        ("%s() returned %s", call, reldisp_status_to_string (status)));
-  g_free (why);
-  return GST_FLOW_ERROR;
-}
-
-/* Runs the core on the stereo frame; the fresh frames become the kept
- * ones whatever the outcome. */
-static GstFlowReturn
-analyse (GstRelDisp * self, const GstRelDispSettings * settings,
-    GstRelDispInputs * in, const GstRelDispTimes * times,
-    ReldispResult * result)
-{
-  GstRelDispState *state = &self->state;
-  gboolean masks = settings->output == GST_RELDISP_OUTPUT_MOTION &&
-      in->width > 0;
-  ReldispStatus status;
-  GstFlowReturn ret;
-  gint c;
-
-  if (masks && (ret = gst_reldisp_ensure_masks (self, in->width, in->height)))
-    return ret;
-
-  g_mutex_lock (&self->analyzer_lock);
-  if (!state->analyzer) {
-    g_mutex_unlock (&self->analyzer_lock);
-    return GST_FLOW_FLUSHING;
-  }
-  status = reldisp_analyzer_process_with_masks (state->analyzer, in->fresh[0],
-      in->fresh[1], GST_CLOCK_TIME_IS_VALID (times->running_time) ?
-      (gint64) times->running_time : -1, masks ? state->mask[0] : NULL,
-      in->width, masks ? state->mask[1] : NULL, in->width, result);
-  gst_reldisp_keep_inputs (state, in);
-  ret = check_analyzer_status (self, status,
-      "reldisp_analyzer_process_with_masks");
-  g_mutex_unlock (&self->analyzer_lock);
-  if (ret != GST_FLOW_OK)
-    return ret;
-
-  GST_LOG_OBJECT (self, "output %" GST_TIME_FORMAT ": left %s, right %s, "
-      "%s, %u objects, nearest %s", GST_TIME_ARGS (times->timestamp),
-      in->fresh[0] ? "new" : "repeat", in->fresh[1] ? "new" : "repeat",
-      reldisp_frame_state_to_string (result->state), result->n_objects,
-      result->n_objects && result->objects[0].valid ? "valid" : "not valid");
-  /* Frames the core took are the reference now; a stale stereo frame takes
-   * neither. */
-  if (result->state != RELDISP_FRAME_STALE) {
-    for (c = 0; c < 2; c++) {
-      state->last_buffer[c] = in->buffers[c];
-      state->last_pts[c] = in->buffers[c] ? GST_BUFFER_PTS (in->buffers[c]) :
-          GST_CLOCK_TIME_NONE;
-    }
-  }
-  /* Neither camera had a frame: the core kept its own idea of the size. */
-  result->width = in->width;
-  result->height = in->height;
-  if (masks && !in->fresh[0] && !in->fresh[1]) {
-    memset (state->mask[0], 0, (gsize) in->width * in->height);
-    memset (state->mask[1], 0, (gsize) in->width * in->height);
-  }
-  return GST_FLOW_OK;
-}
-
 static GstFlowReturn
 gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
 {
@@ -1018,7 +975,7 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
     g_mutex_unlock (&self->analyzer_lock);
     return GST_FLOW_NOT_NEGOTIATED;
   }
-  ret = check_analyzer_status (self,
+  ret = gst_reldisp_check_analyzer_status (self,
       reldisp_analyzer_set_params (self->state.analyzer, &settings.params),
       "reldisp_analyzer_set_params");
   g_mutex_unlock (&self->analyzer_lock);
@@ -1027,7 +984,7 @@ gst_reldisp_aggregate_frames (GstVideoAggregator * vagg, GstBuffer * outbuf)
 
   ret = gst_reldisp_read_inputs (self, &inputs);
   if (ret == GST_FLOW_OK)
-    ret = analyse (self, &settings, &inputs, &times, &result);
+    ret = gst_reldisp_analyse (self, &settings, &inputs, &times, &result);
   if (ret == GST_FLOW_OK)
     ret = gst_reldisp_compose (self, outbuf, &settings, &inputs, &result,
         has_distance);

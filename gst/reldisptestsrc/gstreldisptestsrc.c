@@ -64,6 +64,8 @@ GST_DEBUG_CATEGORY_STATIC (gst_reldisp_test_src_debug);
 #define DEFAULT_FLICKER 0.0
 #define DEFAULT_IS_LIVE FALSE
 #define DEFAULT_POST_MESSAGES FALSE
+#define DEFAULT_TIME_OFFSET 0
+#define DEFAULT_STAMP_EXPOSURE TRUE
 
 enum
 {
@@ -79,6 +81,8 @@ enum
   PROP_FLICKER,
   PROP_IS_LIVE,
   PROP_POST_MESSAGES,
+  PROP_TIME_OFFSET,
+  PROP_STAMP_EXPOSURE,
 };
 
 #define SRC_FORMATS "{ I420, YV12, NV12, NV21, GRAY8, YUY2, UYVY, RGBx, " \
@@ -94,6 +98,8 @@ typedef struct
   ReldispCamera view;
   ReldispSceneParams scene;
   gboolean post_messages;
+  gint64 time_offset;
+  gboolean stamp_exposure;
 } GstRelDispTestSrcSettings;
 
 struct _GstRelDispTestSrc
@@ -121,9 +127,10 @@ G_DEFINE_TYPE_WITH_CODE (GstRelDispTestSrc, gst_reldisp_test_src,
     GST_TYPE_PUSH_SRC,
     GST_DEBUG_CATEGORY_INIT (gst_reldisp_test_src_debug, "reldisptestsrc", 0,
         "synthetic stereo camera"))
-    GST_ELEMENT_REGISTER_DEFINE (reldisptestsrc, "reldisptestsrc", GST_RANK_NONE,
+GST_ELEMENT_REGISTER_DEFINE (reldisptestsrc, "reldisptestsrc", GST_RANK_NONE,
     GST_TYPE_RELDISP_TEST_SRC)
-    GType
+
+GType
 gst_reldisp_test_src_view_get_type (void)
 {
   static GType type = 0;
@@ -155,7 +162,7 @@ gst_reldisp_test_src_scenario_get_type (void)
     {RELDISP_SCENARIO_CROSS,
         "Two figures walking sideways, the far one passing behind", "cross"},
     {RELDISP_SCENARIO_SIDEWAYS,
-        "One figure walking sideways across the view at 2 m, 0.8 m/s",
+          "One figure walking sideways across the view at 2 m, 0.8 m/s",
         "sideways"},
     {0, NULL, NULL}
   };
@@ -310,6 +317,32 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
    *
    * Post the ground truth of each frame as an element message.
    */
+  /**
+   * GstRelDispTestSrc:time-offset:
+   *
+   * This camera exposes so many nanoseconds after the frame's slot
+   * (free-running cameras): the scene is rendered then.
+   */
+  g_object_class_install_property (gobject_class, PROP_TIME_OFFSET,
+      g_param_spec_int64 ("time-offset", "Time offset",
+          "Nanoseconds this camera exposes after the frame's slot "
+          "(free-running cameras)", 0, GST_SECOND, DEFAULT_TIME_OFFSET,
+          READY_PARAM_FLAGS));
+
+  /**
+   * GstRelDispTestSrc:stamp-exposure:
+   *
+   * Stamp each buffer with its exposure time (as v4l2src does with the
+   * driver's capture time); off, with the frame's slot, so that the
+   * timestamps carry no #GstRelDispTestSrc:time-offset (cameras stamped on
+   * arrival).
+   */
+  g_object_class_install_property (gobject_class, PROP_STAMP_EXPOSURE,
+      g_param_spec_boolean ("stamp-exposure", "Stamp exposure",
+          "Stamp buffers with their exposure time (off: with the frame slot, "
+          "without the time offset)", DEFAULT_STAMP_EXPOSURE,
+          READY_PARAM_FLAGS));
+
   g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
       g_param_spec_boolean ("post-messages", "Post messages",
           "Post the ground truth of each frame as a \"reldisptestsrc\" "
@@ -347,6 +380,8 @@ gst_reldisp_test_src_init (GstRelDispTestSrc * self)
   self->settings.view = DEFAULT_VIEW;
   reldisp_scene_params_init_defaults (&self->settings.scene);
   self->settings.post_messages = DEFAULT_POST_MESSAGES;
+  self->settings.time_offset = DEFAULT_TIME_OFFSET;
+  self->settings.stamp_exposure = DEFAULT_STAMP_EXPOSURE;
   gst_base_src_set_format (GST_BASE_SRC (self), GST_FORMAT_TIME);
   gst_base_src_set_live (GST_BASE_SRC (self), DEFAULT_IS_LIVE);
   self->frame_period = GST_CLOCK_TIME_NONE;
@@ -411,6 +446,12 @@ gst_reldisp_test_src_set_property (GObject * object, guint prop_id,
     case PROP_POST_MESSAGES:
       self->settings.post_messages = g_value_get_boolean (value);
       break;
+    case PROP_TIME_OFFSET:
+      self->settings.time_offset = g_value_get_int64 (value);
+      break;
+    case PROP_STAMP_EXPOSURE:
+      self->settings.stamp_exposure = g_value_get_boolean (value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -460,6 +501,12 @@ gst_reldisp_test_src_get_property (GObject * object, guint prop_id,
       break;
     case PROP_POST_MESSAGES:
       g_value_set_boolean (value, self->settings.post_messages);
+      break;
+    case PROP_TIME_OFFSET:
+      g_value_set_int64 (value, self->settings.time_offset);
+      break;
+    case PROP_STAMP_EXPOSURE:
+      g_value_set_boolean (value, self->settings.stamp_exposure);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -719,7 +766,8 @@ gst_reldisp_test_src_fill (GstPushSrc * src, GstBuffer * buffer)
   gint fps_n = GST_VIDEO_INFO_FPS_N (info), fps_d = GST_VIDEO_INFO_FPS_D (info);
   GstClockTime pts, next;
   ReldispCamera view;
-  gboolean post;
+  gboolean post, stamp_exposure;
+  gint64 time_offset;
   ReldispSceneTruth truth;
   ReldispStatus status;
   GstVideoFrame frame;
@@ -733,6 +781,8 @@ gst_reldisp_test_src_fill (GstPushSrc * src, GstBuffer * buffer)
   GST_OBJECT_LOCK (self);
   view = self->settings.view;
   post = self->settings.post_messages;
+  time_offset = self->settings.time_offset;
+  stamp_exposure = self->settings.stamp_exposure;
   GST_OBJECT_UNLOCK (self);
 
   /* Live, like a camera: a frame whose time passed more than a frame period
@@ -753,10 +803,15 @@ gst_reldisp_test_src_fill (GstPushSrc * src, GstBuffer * buffer)
     }
   }
 
-  /* The time of a frame is fixed by its number: both views agree. */
+  /* The time of a frame is fixed by its number, both views agree, and a
+   * free-running camera exposes time_offset after it. */
   pts = gst_util_uint64_scale (self->n_frames, fps_d * GST_SECOND, fps_n);
   next = gst_util_uint64_scale (self->n_frames + 1, fps_d * GST_SECOND, fps_n);
-  t = (gdouble) self->n_frames * fps_d / fps_n;
+  t = (gdouble) self->n_frames * fps_d / fps_n + time_offset * 1e-9;
+  if (stamp_exposure) {
+    pts += time_offset;
+    next += time_offset;
+  }
 
   status = reldisp_scene_render (self->scene, view, t, width, height,
       self->luma, width, self->surface, width);

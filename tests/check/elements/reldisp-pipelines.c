@@ -170,6 +170,79 @@ GST_START_TEST (test_alpha_input_any_output)
 
 GST_END_TEST;
 
+typedef struct
+{
+  guint analysed;
+  guint valid;
+  guint off_5px;
+  GArray *errors;
+  gint64 skew;
+} Skewed;
+
+/* The sideways walker stays at 2 m: 320 px across 60 degrees, cameras 8 cm
+ * apart, a disparity of (160 / tan 30 deg) * 0.08 / 2 = 11.085 px. */
+#define SIDEWAYS_DISPARITY 11.085
+
+static void
+measure_skewed (const GstStructure * s, gpointer data)
+{
+  Skewed *k = data;
+  gboolean valid = FALSE;
+  gdouble disparity = 0.0, error;
+
+  if (!gst_structure_has_name (s, "reldisp") ||
+      !g_str_equal (gst_structure_get_string (s, "state"), "analysed"))
+    return;
+  k->analysed++;
+  gst_structure_get_int64 (s, "camera-skew", &k->skew);
+  gst_structure_get_boolean (s, "valid", &valid);
+  if (!valid)
+    return;
+  gst_structure_get_double (s, "disparity", &disparity);
+  error = fabs (disparity - SIDEWAYS_DISPARITY);
+  k->valid++;
+  k->off_5px += error > 5.0;
+  g_array_append_val (k->errors, error);
+}
+
+static gint
+compare_doubles (gconstpointer a, gconstpointer b)
+{
+  gdouble x = *(const gdouble *) a, y = *(const gdouble *) b;
+
+  return x < y ? -1 : x > y;
+}
+
+/* Free-running cameras: the right one exposes 16.7 ms after the left, and
+ * its buffers say so (as v4l2src's do).  A walker crossing at 2 m would
+ * read about 1.8 px too near or too far without the compensation. */
+GST_START_TEST (test_free_running_cameras)
+{
+  GstElement *pipeline = launch ("reldisptestsrc view=left scenario=sideways "
+      "num-buffers=240 ! video/x-raw,width=320,height=240 ! r.sink_left "
+      "reldisptestsrc view=right scenario=sideways time-offset=16666667 "
+      "num-buffers=240 ! video/x-raw,width=320,height=240 ! r.sink_right "
+      "reldisp name=r ! fakesink");
+  Skewed k = { 0 };
+  gdouble median;
+
+  k.errors = g_array_new (FALSE, FALSE, sizeof (gdouble));
+  run_pipeline_to_eos (pipeline, measure_skewed, NULL, &k);
+  fail_unless (k.valid * 4 >= k.analysed * 3, "%u of %u valid", k.valid,
+      k.analysed);
+  fail_unless (k.errors->len > 0);
+  g_array_sort (k.errors, compare_doubles);
+  median = g_array_index (k.errors, gdouble, k.errors->len / 2);
+  fail_unless (median <= 0.5, "median error %f px", median);
+  fail_unless_equals_int (k.off_5px, 0);
+  fail_unless (llabs (k.skew - 16666667) <= 1000, "camera-skew %"
+      G_GINT64_FORMAT, k.skew);
+  g_array_free (k.errors, TRUE);
+  gst_object_unref (pipeline);
+}
+
+GST_END_TEST;
+
 /* The tests load only the plugins they use, whatever else is installed
  * (other plugins' own leaks and crashes are not this project's). */
 GST_START_TEST (test_only_the_plugins_the_tests_use)
@@ -213,6 +286,7 @@ reldisp_pipelines_suite (void)
   tcase_add_test (tc, test_live_pipeline_runs_clean);
   tcase_add_test (tc, test_slower_display_analyses_every_pair);
   tcase_add_test (tc, test_alpha_input_any_output);
+  tcase_add_test (tc, test_free_running_cameras);
   tcase_add_test (tc, test_only_the_plugins_the_tests_use);
   return s;
 }
