@@ -53,15 +53,9 @@
 GST_DEBUG_CATEGORY_STATIC (gst_reldisp_test_src_debug);
 #define GST_CAT_DEFAULT gst_reldisp_test_src_debug
 
+/* The scene's parameters take the scene's defaults
+ * (reldisp_scene_params_init_defaults); these are the element's own. */
 #define DEFAULT_VIEW RELDISP_CAMERA_LEFT
-#define DEFAULT_SCENARIO RELDISP_SCENARIO_WALK
-#define DEFAULT_BASELINE 0.08
-#define DEFAULT_HFOV 60.0
-#define DEFAULT_CONVERGENCE 0.0
-#define DEFAULT_VERTICAL_SHIFT 0.0
-#define DEFAULT_DISTANCE 1.0
-#define DEFAULT_NOISE 0.0
-#define DEFAULT_FLICKER 0.0
 #define DEFAULT_IS_LIVE FALSE
 #define DEFAULT_POST_MESSAGES FALSE
 #define DEFAULT_TIME_OFFSET 0
@@ -204,7 +198,9 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   GstBaseSrcClass *base_class = GST_BASE_SRC_CLASS (klass);
   GstPushSrcClass *push_class = GST_PUSH_SRC_CLASS (klass);
   static const gchar *no_tags[] = { NULL };
+  ReldispSceneParams scene_defaults;
 
+  reldisp_scene_params_init_defaults (&scene_defaults);
   gobject_class->finalize = gst_reldisp_test_src_finalize;
   gobject_class->set_property = gst_reldisp_test_src_set_property;
   gobject_class->get_property = gst_reldisp_test_src_get_property;
@@ -228,7 +224,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
       g_param_spec_enum ("scenario", "Scenario",
           "What the figures in the scene do (walk toward and away, rotate, "
           "stand, two at once, cross)", GST_TYPE_RELDISP_TEST_SRC_SCENARIO,
-          DEFAULT_SCENARIO, READY_PARAM_FLAGS));
+          scene_defaults.scenario, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:baseline:
@@ -238,7 +234,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   g_object_class_install_property (gobject_class, PROP_BASELINE,
       g_param_spec_double ("baseline", "Baseline",
           "Distance between the two cameras in metres", 0.001, 10.0,
-          DEFAULT_BASELINE, READY_PARAM_FLAGS));
+          scene_defaults.baseline, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:hfov:
@@ -247,8 +243,8 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
    */
   g_object_class_install_property (gobject_class, PROP_HFOV,
       g_param_spec_double ("hfov", "Horizontal field of view",
-          "Horizontal field of view in degrees", 1.0, 170.0, DEFAULT_HFOV,
-          READY_PARAM_FLAGS));
+          "Horizontal field of view in degrees", 1.0, 170.0,
+          scene_defaults.hfov, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:convergence:
@@ -259,7 +255,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   g_object_class_install_property (gobject_class, PROP_CONVERGENCE,
       g_param_spec_double ("convergence", "Convergence",
           "Toe-in between the optical axes in degrees (0 = parallel)", -30.0,
-          30.0, DEFAULT_CONVERGENCE, READY_PARAM_FLAGS));
+          30.0, scene_defaults.convergence, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:vertical-shift:
@@ -270,7 +266,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   g_object_class_install_property (gobject_class, PROP_VERTICAL_SHIFT,
       g_param_spec_double ("vertical-shift", "Vertical shift",
           "Pixels the right view is moved down (misaligned cameras)", -1000.0,
-          1000.0, DEFAULT_VERTICAL_SHIFT, READY_PARAM_FLAGS));
+          1000.0, scene_defaults.vertical_shift, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:distance:
@@ -280,7 +276,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   g_object_class_install_property (gobject_class, PROP_DISTANCE,
       g_param_spec_double ("distance", "Distance",
           "Distance of the figure in the stand scenario in metres", 0.3, 5.5,
-          DEFAULT_DISTANCE, READY_PARAM_FLAGS));
+          scene_defaults.distance, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:noise:
@@ -289,7 +285,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
    */
   g_object_class_install_property (gobject_class, PROP_NOISE,
       g_param_spec_double ("noise", "Noise",
-          "Sensor noise sigma in grey levels", 0.0, 100.0, DEFAULT_NOISE,
+          "Sensor noise sigma in grey levels", 0.0, 100.0, scene_defaults.noise,
           READY_PARAM_FLAGS));
 
   /**
@@ -301,7 +297,7 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   g_object_class_install_property (gobject_class, PROP_FLICKER,
       g_param_spec_double ("flicker", "Flicker",
           "Global brightness changes as a fraction of the brightness", 0.0,
-          1.0, DEFAULT_FLICKER, READY_PARAM_FLAGS));
+          1.0, scene_defaults.flicker, READY_PARAM_FLAGS));
 
   /**
    * GstRelDispTestSrc:is-live:

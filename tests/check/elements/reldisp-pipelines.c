@@ -76,9 +76,12 @@ launch (const gchar * description)
 GST_START_TEST (test_live_pipeline_runs_clean)
 {
   const guint frames = 90;
+  /* 320x240: the test sources render in real time even beside the other
+   * tests under the sanitizers (a camera costs no CPU). */
   GstElement *pipeline = launch ("reldisptestsrc name=left view=left "
-      "is-live=true num-buffers=90 ! r.sink_left "
-      "reldisptestsrc view=right is-live=true num-buffers=90 ! r.sink_right "
+      "is-live=true num-buffers=90 ! video/x-raw,width=320,height=240 ! "
+      "r.sink_left reldisptestsrc view=right is-live=true num-buffers=90 ! "
+      "video/x-raw,width=320,height=240 ! r.sink_right "
       "reldisp name=r baseline=0.08 hfov=60 ! fakesink sync=true");
   GstElement *left = gst_bin_get_by_name (GST_BIN (pipeline), "left");
   GstQuery *query = gst_query_new_latency ();
