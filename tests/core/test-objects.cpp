@@ -13,6 +13,7 @@
 
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
+#include "scene-truth.hpp"
 #include "synthetic-stereo.hpp"
 
 namespace {
@@ -88,22 +89,6 @@ ReldispParams analyzer_params() {
   ReldispParams p;
   reldisp_params_init_defaults(&p);
   return p;
-}
-
-// The truth an object's disparity stands for: the mean of the truth of the
-// pairs it used.
-double truth_disparity(const ReldispObject &o, const ReldispFigureTruth &f) {
-  double sum = 0.0;
-  int n = 0;
-  if (o.leftmost_valid) {
-    sum += f.leftmost_disparity;
-    n++;
-  }
-  if (o.rightmost_valid) {
-    sum += f.rightmost_disparity;
-    n++;
-  }
-  return n ? sum / n : f.disparity;
 }
 
 // The object whose left-view box covers most of the figure's columns, or

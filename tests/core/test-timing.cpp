@@ -15,6 +15,7 @@
 
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
+#include "scene-truth.hpp"
 
 namespace {
 
@@ -41,21 +42,6 @@ struct Errors {
   double estimate = 0.0;   // s
   double known_at = -1.0;  // s
 };
-
-// The truth of the pairs an object used, at the left camera's instant.
-double truth_disparity(const ReldispObject &o, const ReldispFigureTruth &f) {
-  double sum = 0.0;
-  int n = 0;
-  if (o.leftmost_valid) {
-    sum += f.leftmost_disparity;
-    n++;
-  }
-  if (o.rightmost_valid) {
-    sum += f.rightmost_disparity;
-    n++;
-  }
-  return n ? sum / n : f.disparity;
-}
 
 // Plays seconds of the scene; errors are counted from measure_from on.
 Errors play(const Timing &timing, double seconds, double measure_from,

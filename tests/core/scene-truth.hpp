@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// What the core tests compare a measured object with.
+
+#pragma once
+
+#include "reldisp-core.h"
+#include "reldisp-scene.h"
+
+// The truth an object's disparity stands for: the mean of the truth of the
+// pairs it used.
+inline double truth_disparity(const ReldispObject &o,
+                              const ReldispFigureTruth &f) {
+  double sum = 0.0;
+  int n = 0;
+  if (o.leftmost_valid) {
+    sum += f.leftmost_disparity;
+    n++;
+  }
+  if (o.rightmost_valid) {
+    sum += f.rightmost_disparity;
+    n++;
+  }
+  return n ? sum / n : f.disparity;
+}
