@@ -421,13 +421,14 @@ gst_reldisp_report (GstRelDisp * self, GstBuffer * outbuf,
       gst_reldisp_vertical_offset_to_set (result, &settings->params)) {
     const ReldispAlignment *alignment = &result->alignment;
 
-    /* Once per run: every object stays invalid until it is set. */
+    /* Once per run: objects stay refused until it is set. */
     self->state.alignment_warned = TRUE;
     GST_ELEMENT_WARNING (self, STREAM, FAILED,
         ("The cameras are not level: the left picture lies %.1f px lower "
             "than the right one, more than vertical-tolerance (%.1f px) "
-            "allows, so nothing is measured. Set vertical-offset=%.1f or "
-            "straighten the cameras.", alignment->vertical_offset,
+            "allows, so objects are refused unless the picture cuts both their "
+            "top and bottom. Set vertical-offset=%.1f or straighten the "
+            "cameras.", alignment->vertical_offset,
             settings->params.vertical_tolerance,
             alignment->vertical_offset),
         ("vertical-offset-estimate %.2f px from %u samples, vertical-offset "
