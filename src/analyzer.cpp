@@ -172,22 +172,7 @@ void fill_object(const ReldispParams &p, int width,
   }
   object.vertical_offset = offsets ? offset_sum / offsets : 0.0;
 
-  double sum = 0.0;
-  int pairs = 0;
-  if (object.leftmost_valid) {
-    sum += object.leftmost_disparity;
-    pairs++;
-  }
-  if (object.rightmost_valid) {
-    sum += object.rightmost_disparity;
-    pairs++;
-  }
-  object.valid = pairs > 0;
-  object.disparity = pairs ? sum / pairs : 0.0;
-  object.raw_disparity = object.disparity;
-
-  object.has_distance = reldisp_distance_from_disparity(
-      &p, width, object.disparity, &object.relative_distance, &object.distance);
+  reldisp::measure_pairs(p, width, object);
 }
 
 // A region as the camera motion of one object: the region's box and borders
@@ -601,17 +586,11 @@ ReldispStatus reldisp_analyzer_process_with_masks(
     const ReldispPlane *right, int64_t timestamp_ns, uint8_t *left_mask,
     int left_mask_stride, uint8_t *right_mask, int right_mask_stride,
     ReldispResult *result) {
-  if (!analyzer) return RELDISP_ERROR_INVALID_ARGUMENT;
-  ReldispStatus status;
-  if (!result)
-    status = fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
-  else
-    status = guarded(analyzer, [&] {
-      const int64_t exposures[2] = {timestamp_ns, timestamp_ns};
-      return process(analyzer, left, right, timestamp_ns, exposures, left_mask,
-                     left_mask_stride, right_mask, right_mask_stride, result);
-    });
-  return keep_replaced_frames(analyzer, left, right, status);
+  // Both cameras at the stereo frame's timestamp.
+  const ReldispCameraFrame l{left, -1, left_mask, left_mask_stride};
+  const ReldispCameraFrame r{right, -1, right_mask, right_mask_stride};
+  return reldisp_analyzer_process_cameras(analyzer, &l, &r, timestamp_ns,
+                                          result);
 }
 
 ReldispStatus reldisp_analyzer_process_cameras(ReldispAnalyzer *analyzer,
@@ -624,8 +603,6 @@ ReldispStatus reldisp_analyzer_process_cameras(ReldispAnalyzer *analyzer,
     return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT,
                 "a camera frame is NULL (pass one with plane NULL for no "
                 "new frame)");
-  if (!result)
-    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
   const int64_t left_time =
       left->exposure_ns >= 0 ? left->exposure_ns : timestamp_ns;
   const int64_t right_time =
@@ -633,15 +610,20 @@ ReldispStatus reldisp_analyzer_process_cameras(ReldispAnalyzer *analyzer,
   // Without times, both are taken to expose together.
   const bool timed = left_time >= 0 && right_time >= 0;
   const int64_t exposures[2] = {timed ? left_time : 0, timed ? right_time : 0};
-  if (exposures[1] - exposures[0] < -kMaxTimeOffsetNs ||
-      exposures[1] - exposures[0] > kMaxTimeOffsetNs)
-    return fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT,
-                "the two frames' exposure times are more than 1 s apart");
-  const ReldispStatus status = guarded(analyzer, [&] {
-    return process(analyzer, left->plane, right->plane, timestamp_ns, exposures,
-                   left->mask, left->mask_stride, right->mask,
-                   right->mask_stride, result);
-  });
+  ReldispStatus status;
+  if (!result)
+    status = fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT, "result is NULL");
+  else if (exposures[1] - exposures[0] < -kMaxTimeOffsetNs ||
+           exposures[1] - exposures[0] > kMaxTimeOffsetNs)
+    status = fail(analyzer, RELDISP_ERROR_INVALID_ARGUMENT,
+                  "the two frames' exposure times are more than 1 s apart");
+  else
+    status = guarded(analyzer, [&] {
+      return process(analyzer, left->plane, right->plane, timestamp_ns,
+                     exposures, left->mask, left->mask_stride, right->mask,
+                     right->mask_stride, result);
+    });
+  // Refused or not, the caller may now let go of the frames it passed.
   return keep_replaced_frames(analyzer, left->plane, right->plane, status);
 }
 

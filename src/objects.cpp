@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -356,15 +354,7 @@ double ObjectTracker::time_offset(const ReldispParams &params) const {
   return params.time_offset_ns * 1e-9;
 }
 
-namespace {
-
-// A measured object's disparities once its right-camera extremities are
-// moved by so many px (the object's image speed times the cameras' skew).
-void shift_right_extremities(const ReldispParams &params, int width,
-                             double leftmost_shift, double rightmost_shift,
-                             ReldispObject &o) {
-  o.leftmost_disparity += leftmost_shift;
-  o.rightmost_disparity += rightmost_shift;
+void measure_pairs(const ReldispParams &params, int width, ReldispObject &o) {
   double sum = 0.0;
   int pairs = 0;
   if (o.leftmost_valid) {
@@ -375,13 +365,11 @@ void shift_right_extremities(const ReldispParams &params, int width,
     sum += o.rightmost_disparity;
     pairs++;
   }
-  if (!pairs) return;
-  o.disparity = o.raw_disparity = sum / pairs;
-  reldisp_distance_from_disparity(&params, width, o.disparity,
-                                  &o.relative_distance, &o.distance);
+  o.valid = pairs > 0;
+  o.disparity = o.raw_disparity = pairs ? sum / pairs : 0.0;
+  o.has_distance = reldisp_distance_from_disparity(
+      &params, width, o.disparity, &o.relative_distance, &o.distance);
 }
-
-}  // namespace
 
 double ObjectTracker::follow_edges(EdgeMotion &e,
                                    const ReldispCameraMotion &box, double time,
@@ -610,10 +598,11 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
       // leading extremity comes from the current frames, the trailing one
       // from the references.
       const double v = moved.speed;
-      if (skews[0] != 0.0 || skews[1] != 0.0)
-        shift_right_extremities(params, width,
-                                v * (v >= 0.0 ? skews[1] : skews[0]),
-                                v * (v >= 0.0 ? skews[0] : skews[1]), o);
+      if (skews[0] != 0.0 || skews[1] != 0.0) {
+        o.leftmost_disparity += v * (v >= 0.0 ? skews[1] : skews[0]);
+        o.rightmost_disparity += v * (v >= 0.0 ? skews[0] : skews[1]);
+        measure_pairs(params, width, o);
+      }
     }
     if (o.valid) {
       if (t.has_disparity) {

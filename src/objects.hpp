@@ -32,6 +32,10 @@ class OneEuroFilter {
   double speed_ = 0.0;
 };
 
+// An object's disparity from its valid extremity pairs (their mean; valid
+// when there is one), and the distances of it.
+void measure_pairs(const ReldispParams &params, int width, ReldispObject &o);
+
 // Neighbouring regions of each camera that are the same object, and their
 // unions.
 struct RegionMatch {
