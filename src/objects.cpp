@@ -665,6 +665,7 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
       vertical_offsets_.begin(),
       vertical_offsets_.begin() + static_cast<ptrdiff_t>(held)));
   refresh_far_movers(objects, n_objects, alignment);
+  time_offset_.refit();
   const TimeOffsetEstimator::Estimate e = time_offset_.estimate();
   alignment.time_offset_known = e.known;
   alignment.time_offset_estimate_ns = std::llround(e.offset * 1e9);

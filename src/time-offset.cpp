@@ -44,7 +44,6 @@ void TimeOffsetEstimator::add(uint32_t track, double speed,
   }
   next_ = (next_ + 1) % kWindow;
   samples_++;
-  refit();
 }
 
 void TimeOffsetEstimator::refit() {

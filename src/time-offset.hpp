@@ -30,6 +30,8 @@ class TimeOffsetEstimator {
   // two frames' timestamps gave (s, right minus left).
   void add(uint32_t track, double speed, double raw_disparity,
            double timestamp_skew);
+  // Fits the samples added so far: once per frame, after its objects.
+  void refit();
   Estimate estimate() const { return estimate_; }
 
  private:
@@ -38,8 +40,6 @@ class TimeOffsetEstimator {
     double speed;
     double disparity;  // with the timestamps' skew taken out
   };
-  void refit();
-
   std::vector<Sample> ring_;
   size_t next_ = 0;
   uint32_t samples_ = 0;
