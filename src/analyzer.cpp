@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "camera-motion.hpp"
+#include "lens.hpp"
 #include "objects.hpp"
 #include "reldisp-core.h"
 
@@ -114,6 +115,11 @@ const char *check_params(const ReldispParams &p) {
   if (p.time_offset_ns < -kMaxTimeOffsetNs ||
       p.time_offset_ns > kMaxTimeOffsetNs)
     return "time_offset_ns must be between -1 s and 1 s";
+  if (!finite_in(p.k1, -1.0, 1.0) || !finite_in(p.k2, -1.0, 1.0))
+    return "k1 and k2 must be between -1 and 1";
+  if ((p.k1 != 0.0 || p.k2 != 0.0) && !(p.hfov > 0.0))
+    return "k1 and k2 need hfov: the focal length that normalises the "
+           "image coordinates comes from it";
   return nullptr;
 }
 
@@ -349,11 +355,24 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     const reldisp::MotionSettings settings = motion_settings(a->params);
     for (int c = 0; c < 2; c++)
       a->cameras[c].prefetch_noise_samples(*frames[c]);
+    reldisp::CameraNoise noise[2];
+    for (int c = 0; c < 2; c++)
+      noise[c] = a->cameras[c].measure_noise(*frames[c], settings);
+    reldisp::share_thresholds(settings, noise);
     for (int c = 0; c < 2; c++) {
       // Analysing also makes the frame the camera's next reference.
-      a->cameras[c].analyse(*frames[c], settings, borrow, result->cameras[c],
-                            a->regions[c], masks[c], mask_strides[c]);
+      a->cameras[c].analyse(*frames[c], settings, noise[c], borrow,
+                            result->cameras[c], a->regions[c], masks[c],
+                            mask_strides[c]);
     }
+    const reldisp::Lens lens = reldisp::lens_of(a->params, width, height);
+    if (lens.distorts())
+      for (int c = 0; c < 2; c++) {
+        ReldispCameraMotion &m = result->cameras[c];
+        if (m.motion) reldisp::undistort_box(lens, m.x0, m.y0, m.x1, m.y1);
+        for (ReldispRegion &g : a->regions[c])
+          reldisp::undistort_box(lens, g.x0, g.y0, g.x1, g.y1);
+      }
     reldisp::ExposureTimes times;
     for (int c = 0; c < 2; c++) {
       times.current[c] = exposures[c] * 1e-9;
@@ -513,6 +532,8 @@ void reldisp_params_init_defaults(ReldispParams *params) {
   params->separate_objects = 1;
   params->time_offset_ns = 0;
   params->estimate_time_offset = 1;
+  params->k1 = 0.0;
+  params->k2 = 0.0;
 }
 
 ReldispStatus reldisp_params_validate(const ReldispParams *params,

@@ -32,6 +32,18 @@ constexpr double kBlockNoiseFactor = 5.0;
 // beyond this is a change that is not a gain either: flagged too.
 constexpr double kBrightnessChangeLevel = 1.5;
 
+// Block noise up to this many times the spread that independent pixel
+// noise gives is taken as independent noise.
+constexpr double kIndependentSpread = 1.25;
+
+// Grey levels: the most that compression is taken to widen a block's
+// noise (JPEG at quality 50 with noisy sensors measures about 1.3).
+constexpr double kMaxCompressionSpread = 3.0;
+
+// Frames darker than this mean grey level share thresholds as if they were
+// this bright.
+constexpr double kDarkLevel = 32.0;
+
 }  // namespace
 
 void CameraMotion::reset() {
@@ -85,14 +97,40 @@ void CameraMotion::prefetch_noise_samples(const ReldispPlane &frame) const {
   reldisp::prefetch_noise_samples(pair_with(frame));
 }
 
-double CameraMotion::automatic_threshold(double noise_sigma,
+CameraMotion::NoiseLevels CameraMotion::noise_levels(
+    const NoiseEstimate &noise) {
+  // Independent pixel noise of deviation sigma: |d| has mean sigma *
+  // sqrt(2 / pi), and a block's mean of it the pixels' deviation over
+  // kBlockSize.  Compressed video is wider than that at the block scale,
+  // which the measured block deviation shows.
+  NoiseLevels levels;
+  levels.mean = kHalfNormalMean * noise.sigma;
+  // Up to kIndependentSpread times the model the measured spread is the
+  // model's with sampling error and faint motion in it; from twice the
+  // model it is the measured one; in between, a blend, so that thresholds
+  // do not jump.  Never more than kMaxCompressionSpread beyond the model:
+  // compression at webcam qualities stays well inside it, and a picture
+  // full of motion does not blind the camera.
+  const double model = kHalfNormalDeviation * noise.sigma / kBlockSize;
+  const double measured =
+      std::min(noise.block_deviation, model + kMaxCompressionSpread);
+  const double excess = measured - kIndependentSpread * model;
+  levels.block_deviation =
+      excess <= 0
+          ? model
+          : std::min(measured, model + excess / (2.0 - kIndependentSpread));
+  return levels;
+}
+
+double CameraMotion::automatic_threshold(const NoiseLevels &levels,
                                          double noise_factor) const {
-  // The filter keeps the mean of |d| and shrinks its spread by the square
-  // root of the kernel's energy (independent pixel noise).
-  const double mean = kHalfNormalMean * noise_sigma;
+  // The filter keeps the mean of |d| and averages it over an area of
+  // 1 / energy pixels, against the block's kBlockSize^2: its spread is the
+  // block's scaled by the square root of the ratio.
   const double deviation =
-      kHalfNormalDeviation * noise_sigma * std::sqrt(filter_.energy);
-  return std::max(kMinimumAutomaticThreshold, mean + noise_factor * deviation);
+      levels.block_deviation * kBlockSize * std::sqrt(filter_.energy);
+  return std::max(kMinimumAutomaticThreshold,
+                  levels.mean + noise_factor * deviation);
 }
 
 void CameraMotion::make_boxes() {
@@ -125,8 +163,38 @@ void CameraMotion::make_boxes() {
     }
 }
 
+CameraNoise CameraMotion::measure_noise(const ReldispPlane &frame,
+                                        const MotionSettings &settings) {
+  filter_.prepare(settings.blur_sigma);
+  CameraNoise noise;
+  noise.estimate = estimate_noise(pair_with(frame));
+  const NoiseLevels levels = noise_levels(noise.estimate);
+  noise.threshold = settings.threshold > 0
+                        ? settings.threshold
+                        : automatic_threshold(levels, settings.noise_factor);
+  const double block_noise =
+      levels.mean + std::min(kBlockNoiseFactor, settings.noise_factor) *
+                        levels.block_deviation;
+  noise.block_threshold =
+      std::min(noise.threshold, std::max(0.5 * noise.threshold, block_noise));
+  return noise;
+}
+
+void share_thresholds(const MotionSettings &settings, CameraNoise (&noise)[2]) {
+  if (settings.threshold > 0) return;
+  // A dark frame's brightness says little about its contrast.
+  auto brightness = [](const CameraNoise &n) {
+    return std::max(kDarkLevel, n.estimate.level);
+  };
+  const double relative = std::max(noise[0].threshold / brightness(noise[0]),
+                                   noise[1].threshold / brightness(noise[1]));
+  for (CameraNoise &n : noise)
+    n.threshold = std::max(n.threshold, relative * brightness(n));
+}
+
 void CameraMotion::analyse(const ReldispPlane &frame,
-                           const MotionSettings &settings, bool borrow,
+                           const MotionSettings &settings,
+                           const CameraNoise &noise, bool borrow,
                            ReldispCameraMotion &out,
                            std::vector<ReldispRegion> &regions, uint8_t *mask,
                            int mask_stride) {
@@ -134,14 +202,7 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   const int w = width_;
   const int h = height_;
   const FramePair pair = pair_with(frame);
-
-  // Before the pass below replaces the reference.
-  const NoiseEstimate noise = estimate_noise(pair);
-  const double noise_sigma = noise.sigma;
-  const double threshold =
-      settings.threshold > 0
-          ? settings.threshold
-          : automatic_threshold(noise_sigma, settings.noise_factor);
+  const double threshold = noise.threshold;
   // The filtered difference is in 1/256 grey levels; a pixel's own
   // difference (whole grey levels) passes when it is above the threshold.
   Thresholds thresholds;
@@ -149,15 +210,9 @@ void CameraMotion::analyse(const ReldispPlane &frame,
       static_cast<uint16_t>(std::min(65280L, std::lround(threshold * 256.0)));
   thresholds.raw_minimum =
       static_cast<uint8_t>(std::min(255, thresholds.filtered_q8 / 256 + 1));
-
-  const double block_noise =
-      kHalfNormalMean * noise_sigma +
-      std::min(kBlockNoiseFactor, settings.noise_factor) *
-          kHalfNormalDeviation * noise_sigma / kBlockSize;
-  const double block_threshold =
-      std::min(threshold, std::max(0.5 * threshold, block_noise));
+  const double block_threshold = std::min(threshold, noise.block_threshold);
   if (!borrow) next_reference_.resize(static_cast<size_t>(w) * h);
-  grid_.mark_moving(pair, noise.gain_q8, block_threshold,
+  grid_.mark_moving(pair, noise.estimate.gain_q8, block_threshold,
                     borrow ? nullptr : next_reference_.data());
   const int merge_blocks =
       (settings.merge_distance + 2 * kBlockSize - 1) / (2 * kBlockSize);
@@ -179,7 +234,7 @@ void CameraMotion::analyse(const ReldispPlane &frame,
     const BlockComponent &p = components[a], &q = components[b];
     return (p.x1 - p.x0) * (p.y1 - p.y0) > (q.x1 - q.x0) * (q.y1 - q.y0);
   });
-  const ProfileInput input{pair,       &filter_, noise.gain_q8,
+  const ProfileInput input{pair,       &filter_, noise.estimate.gain_q8,
                            thresholds, &grid_,   block_labels_.data()};
   regions.clear();
   for (int i : order_) {
@@ -202,13 +257,14 @@ void CameraMotion::analyse(const ReldispPlane &frame,
 
   std::memset(&out, 0, sizeof(out));
   out.threshold = threshold;
-  out.noise_sigma = noise_sigma;
-  out.brightness_gain = noise.gain;
-  out.brightness_shift = noise.shift;
+  out.noise_sigma = noise.estimate.sigma;
+  out.brightness_gain = noise.estimate.gain;
+  out.brightness_shift = noise.estimate.shift;
   // An exposure jump moves every pixel: the whole frame "moves", so no
   // extremity in it means anything.
-  out.brightness_change = std::fabs(noise.gain - 1.0) > kBrightnessJump ||
-                          std::fabs(noise.shift) >= kBrightnessChangeLevel;
+  out.brightness_change =
+      std::fabs(noise.estimate.gain - 1.0) > kBrightnessJump ||
+      std::fabs(noise.estimate.shift) >= kBrightnessChangeLevel;
   if (regions.empty()) return;
 
   // The camera's motion is the union of its regions.

@@ -16,6 +16,7 @@
 
 #include "block-grid.hpp"
 #include "motion-profile.hpp"
+#include "noise-estimate.hpp"
 #include "reldisp-core.h"
 
 namespace reldisp {
@@ -23,6 +24,20 @@ namespace reldisp {
 // More regions than this in one camera are noise or texture, not objects:
 // the largest are kept.
 constexpr int kMaxRegions = RELDISP_MAX_REGIONS;
+
+// A camera's noise between two frames and the thresholds made of it, grey
+// levels.
+struct CameraNoise {
+  NoiseEstimate estimate;
+  double threshold;        // on the filtered difference of a pixel
+  double block_threshold;  // on a 4x4 block's mean difference
+};
+
+// With automatic thresholds, brings the two cameras' pixel thresholds to
+// the same fraction of each camera's brightness (the higher one): the same
+// moving edge must pass in both views, or the noisier camera's region is
+// smaller and its extremities fall inside the cleaner one's.
+void share_thresholds(const MotionSettings &settings, CameraNoise (&noise)[2]);
 
 class CameraMotion {
  public:
@@ -36,13 +51,20 @@ class CameraMotion {
   // unchanged until the camera's next frame; else it is copied.
   void store_reference(const ReldispPlane &frame, bool borrow);
 
-  // Differences frame against the stored reference (same size), fills out
-  // with the whole camera's motion (the union of the regions) and regions
-  // with each region, left to right, and makes frame the new reference
-  // (borrowed or copied, as above).  mask, when not null, receives 255 for
-  // moving pixels and 0 elsewhere.
+  // The noise of frame against the stored reference (same size) and the
+  // thresholds it calls for; before analyse(frame), which replaces the
+  // reference.
+  CameraNoise measure_noise(const ReldispPlane &frame,
+                            const MotionSettings &settings);
+
+  // Differences frame against the stored reference with the thresholds of
+  // noise (measure_noise(frame), perhaps shared: share_thresholds()), fills
+  // out with the whole camera's motion (the union of the regions) and
+  // regions with each region, left to right, and makes frame the new
+  // reference (borrowed or copied, as above).  mask, when not null,
+  // receives 255 for moving pixels and 0 elsewhere.
   void analyse(const ReldispPlane &frame, const MotionSettings &settings,
-               bool borrow, ReldispCameraMotion &out,
+               const CameraNoise &noise, bool borrow, ReldispCameraMotion &out,
                std::vector<ReldispRegion> &regions, uint8_t *mask,
                int mask_stride);
 
@@ -62,8 +84,15 @@ class CameraMotion {
  private:
   // The reference is data (the caller's when borrowed, else reference_).
   void set_reference(const uint8_t *data, ptrdiff_t stride, bool borrowed);
+  // The noise of the difference as the thresholds use it, grey levels.
+  struct NoiseLevels {
+    double mean;             // of |d|
+    double block_deviation;  // of a 4x4 block's mean |d|
+  };
+  static NoiseLevels noise_levels(const NoiseEstimate &noise);
+  double automatic_threshold(const NoiseLevels &levels,
+                             double noise_factor) const;
   FramePair pair_with(const ReldispPlane &frame) const;
-  double automatic_threshold(double noise_sigma, double noise_factor) const;
   // Each component's pixel box, with room for the filter and the sub-pixel
   // search, and which of them overlap.
   void make_boxes();

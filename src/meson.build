@@ -8,6 +8,7 @@ reldisp_core_sources = files(
   'noise-estimate.cpp',
   'objects.cpp',
   'time-offset.cpp',
+  'lens.cpp',
   'motion-kernels.cpp',
   'motion-kernels-baseline.cpp',
 )

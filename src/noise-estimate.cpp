@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 
+#include "block-grid.hpp"
 #include "motion-kernels.hpp"
 
 namespace reldisp {
@@ -49,11 +51,95 @@ double histogram_median(const uint32_t *histogram, int n, int first,
   return 0.0;
 }
 
+// Enough blocks for the quartiles of their means to be stable, few enough
+// to read a small fraction of the frame.
+constexpr int kBlockSampleTarget = 2048;
+
+// Block sums of |difference| are counted up to this (a mean of 128 levels);
+// anything above is motion, not noise.
+constexpr int kBlockSumBins = 2048;
+
+// The first, untrimmed pass over the blocks takes the spread from the 75th
+// percentile, which moving blocks up to a quarter of the sample barely move;
+// blocks more than this many such deviations above the median are then left
+// out as moving.
+constexpr double kMovingBlockDeviations = 6.0;
+
+// Phi^-1(0.75): the upper quartile's distance from the median in
+// deviations.
+constexpr double kUpperQuartile = 0.6744897502;
+
+// The level below which a fraction of a histogram's samples lie
+// (interpolated as in histogram_median).
+double histogram_quantile(const uint32_t *histogram, int n, uint64_t samples,
+                          double fraction) {
+  const double target = samples * fraction;
+  uint64_t cumulative = 0;
+  for (int i = 0; i < n; i++) {
+    const uint64_t next = cumulative + histogram[i];
+    if (static_cast<double>(next) >= target && histogram[i] > 0)
+      return i - 0.5 +
+             (target - static_cast<double>(cumulative)) / histogram[i];
+    cumulative = next;
+  }
+  return n - 1;
+}
+
 // Rows between the sampled ones.
 int noise_sample_step(int width, int height) {
   const int64_t pixels = static_cast<int64_t>(width) * height;
   return static_cast<int>(
       std::clamp<int64_t>(pixels / kNoiseSampleTargetPixels, 1, height));
+}
+
+// The deviation of the still blocks' mean |difference| from its median
+// and upper quartile, from bands of whole 4x4 blocks spread over the frame.
+void estimate_block_noise(const FramePair &pair, uint16_t gain_q8,
+                          NoiseEstimate &e) {
+  const int blocks_x = pair.width / kBlockSize;
+  const int blocks_y = pair.height / kBlockSize;
+  e.block_deviation = 0.0;
+  if (blocks_x < 1 || blocks_y < 1) return;
+  const int bands = std::clamp(kBlockSampleTarget / blocks_x, 1, blocks_y);
+  std::array<uint32_t, kBlockSumBins> sums{};
+  for (int k = 0; k < bands; k++) {
+    const int y0 = static_cast<int>((k + 0.5) * blocks_y / bands) * kBlockSize;
+    const uint8_t *a[kBlockSize], *b[kBlockSize];
+    for (int dy = 0; dy < kBlockSize; dy++) {
+      a[dy] = pair.cur_row(y0 + dy);
+      b[dy] = pair.ref_row(y0 + dy);
+    }
+    for (int x0 = 0; x0 + kBlockSize <= pair.width; x0 += kBlockSize) {
+      int sum = 0;
+      for (int dy = 0; dy < kBlockSize; dy++)
+        for (int x = x0; x < x0 + kBlockSize; x++) {
+          const int reference =
+              gain_q8 == 256 ? b[dy][x] : kernels::scaled(b[dy][x], gain_q8);
+          sum += std::abs(a[dy][x] - reference);
+        }
+      sums[std::min(sum, kBlockSumBins - 1)]++;
+    }
+  }
+  const uint64_t sampled = static_cast<uint64_t>(bands) * blocks_x;
+  const double median =
+      histogram_quantile(sums.data(), kBlockSumBins, sampled, 0.5);
+  const double quartile =
+      histogram_quantile(sums.data(), kBlockSumBins, sampled, 0.75);
+  const double cutoff =
+      median + kMovingBlockDeviations *
+                   std::max(1.0, (quartile - median) / kUpperQuartile);
+  // The still blocks only.
+  const int still_bins =
+      std::clamp(static_cast<int>(std::floor(cutoff)) + 1, 1, kBlockSumBins);
+  uint64_t still = 0;
+  for (int i = 0; i < still_bins; i++) still += sums[i];
+  const double still_median =
+      histogram_quantile(sums.data(), still_bins, still, 0.5);
+  const double still_quartile =
+      histogram_quantile(sums.data(), still_bins, still, 0.75);
+  constexpr double kPixels = kBlockSize * kBlockSize;
+  e.block_deviation =
+      std::max(0.0, still_quartile - still_median) / kUpperQuartile / kPixels;
 }
 
 }  // namespace
@@ -97,10 +183,12 @@ NoiseEstimate estimate_noise(const FramePair &pair) {
   // the bins that round to a gain of 1 (511-513, see below) settles that
   // without the histogram.
   uint32_t bright = 0, sampled = 0, below = 0, above = 0;
+  uint64_t level_sum = 0;
   for (int y = 0; y < height; y += 2 * step) {
     const uint8_t *a = pair.cur_row(y);
     const uint8_t *b = pair.ref_row(y);
     for (int x = 0; x < width; x++) {
+      level_sum += a[x];
       const uint32_t counted = usable(a[x], b[x]);
       const uint32_t v = bin_value(a[x], b[x]);
       bright += counted;
@@ -110,6 +198,7 @@ NoiseEstimate estimate_noise(const FramePair &pair) {
     sampled += width;
   }
   NoiseEstimate e;
+  e.level = static_cast<double>(level_sum) / std::max<uint32_t>(sampled, 1);
   e.gain = 1.0;
   // The median bin is then 511, 512 or 513: a ratio within 1.5/1024 of 1,
   // inside kNegligibleGainChange.
@@ -157,6 +246,7 @@ NoiseEstimate estimate_noise(const FramePair &pair) {
   e.sigma = histogram_median(magnitudes.data(), 256, 0, samples, true) /
             kHalfNormalMedian;
   e.shift = histogram_median(signed_levels.data(), 511, -255, samples, false);
+  estimate_block_noise(pair, e.gain_q8, e);
   return e;
 }
 

@@ -148,6 +148,13 @@ typedef struct
    * uncertainty, that estimate is used instead of time_offset_ns.  Off,
    * time_offset_ns is used as it is (set or locked by the user). */
   int estimate_time_offset;
+  /* Radial lens distortion (Brown-Conrady, in image coordinates normalised
+   * by the focal length from hfov, about the picture's centre; negative k1
+   * is barrel).  Taken out of the extremity coordinates (and so out of the
+   * region boxes in ReldispResult), not out of the picture.  Non-zero values
+   * need hfov. */
+  double k1;
+  double k2;
 } ReldispParams;
 
 typedef struct

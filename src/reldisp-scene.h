@@ -34,7 +34,10 @@ typedef enum
   /* One figure walking sideways across the view at 2 m, 0.8 m/s, back and
    * forth between 0.6 m left and right of the centre, arms swinging: what
    * free-running cameras read as depth. */
-  RELDISP_SCENARIO_SIDEWAYS
+  RELDISP_SCENARIO_SIDEWAYS,
+  /* One figure standing motionless at the stand distance: nothing moves,
+   * so every report is false (noise, compression, flicker). */
+  RELDISP_SCENARIO_STILL
 } ReldispScenario;
 
 #define RELDISP_SCENE_MAX_FIGURES 2
@@ -49,6 +52,15 @@ typedef struct
   double distance;              /* metres, the stand scenario's distance */
   double noise;                 /* sensor noise sigma, grey levels */
   double flicker;               /* global brightness change, 0..1 */
+  /* Per camera differences: this view's brightness as a multiple of the
+   * scene's (exposure or gain), and its lens's softness, the sigma (px) of
+   * a Gaussian blur; 1 and 0 render the scene as it is. */
+  double gain;
+  double blur;
+  /* Radial lens distortion (Brown-Conrady k1, in coordinates normalised by
+   * the focal length; negative: barrel).  The truth stays that of the ideal
+   * pinhole camera. */
+  double distortion;
 } ReldispSceneParams;
 
 typedef struct

@@ -130,7 +130,33 @@ struct Camera {
   double cos_yaw, sin_yaw;
   double focal;
   double cx, cy;
+  double k1;  // radial distortion, normalised coordinates
 };
+
+// The lens: an ideal pinhole image point (px) to where the distorted image
+// shows it, and back.
+void distort_pixel(const Camera &c, double &u, double &v) {
+  if (c.k1 == 0.0) return;
+  const double x = (u - c.cx) / c.focal, y = (v - c.cy) / c.focal;
+  const double scale = 1.0 + c.k1 * (x * x + y * y);
+  u = c.cx + c.focal * x * scale;
+  v = c.cy + c.focal * y * scale;
+}
+
+void undistort_pixel(const Camera &c, double &u, double &v) {
+  if (c.k1 == 0.0) return;
+  const double xd = (u - c.cx) / c.focal, yd = (v - c.cy) / c.focal;
+  // Fixed-point iteration: it contracts by about 2 |k1| r^2, well under 1
+  // for |k1| <= 0.5 inside the picture.
+  double x = xd, y = yd;
+  for (int k = 0; k < 12; k++) {
+    const double scale = 1.0 + c.k1 * (x * x + y * y);
+    x = xd / scale;
+    y = yd / scale;
+  }
+  u = c.cx + c.focal * x;
+  v = c.cy + c.focal * y;
+}
 
 bool in_capsule(double s, double y, double ax, double ay, double bx, double by,
                 double r) {
@@ -251,6 +277,9 @@ int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
       out[0] = {0.6 * (2 * triangle(t / 3.0) - 1), 2.0, 0.0, {swing, swing}};
       return 1;
     }
+    case RELDISP_SCENARIO_STILL:
+      out[0] = {0.0, p.distance, 0.0, {8 * kDeg, 8 * kDeg}};
+      return 1;
   }
   return 0;
 }
@@ -266,6 +295,7 @@ Camera camera_for(const ReldispSceneParams &p, int view, int width,
   c.focal = (width / 2.0) / std::tan(p.hfov * kDeg / 2);
   c.cx = width / 2.0;
   c.cy = height / 2.0 + (view == RELDISP_CAMERA_RIGHT ? p.vertical_shift : 0);
+  c.k1 = p.distortion;
   return c;
 }
 
@@ -303,12 +333,20 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
       kTop > kHeadY + kHeadRadius && kReach > kTorsoHalfWidth && kBottom > 0.0,
       "the rectangle holds the head, torso and arms; legs start "
       "at the floor");
+  // The rectangle's outline, sampled along its edges: a distorting lens
+  // bends them, and the image of the outline bounds the image of the inside.
+  const int samples = cam.k1 == 0.0 ? 1 : 16;
   double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
-  for (double s : {-kReach, kReach}) {
-    for (double y : {0.0, kTop}) {
+  for (int k = 0; k <= samples; k++) {
+    const double t = static_cast<double>(k) / samples;
+    const double s_along = -kReach + 2 * kReach * t, y_along = kTop * t;
+    const double points[4][2] = {
+        {s_along, 0.0}, {s_along, kTop}, {-kReach, y_along}, {kReach, y_along}};
+    for (const auto &pt : points) {
       double u, v;
-      if (!project(cam, figure_point(f, s, y), u, v))
+      if (!project(cam, figure_point(f, pt[0], pt[1]), u, v))
         return {0, 0, width, height};
+      distort_pixel(cam, u, v);
       u0 = std::min(u0, u);
       u1 = std::max(u1, u);
       v0 = std::min(v0, v);
@@ -342,7 +380,9 @@ Sample cast(const _ReldispScene &scene, const Camera &cam,
             const FigureGeometry *figures, int n, double u, double v,
             unsigned candidates = ~0u,
             double wall = std::numeric_limits<double>::quiet_NaN()) {
-  // Ray direction in world coordinates.
+  // Ray direction in world coordinates, through the ideal image point that
+  // the lens shows at (u, v).
+  undistort_pixel(cam, u, v);
   const double xc = (u - cam.cx) / cam.focal, yc = -(v - cam.cy) / cam.focal;
   const double cs = cam.cos_yaw, sn = cam.sin_yaw;
   const Vec3 dir{xc * cs + sn, yc, -xc * sn + cs};
@@ -395,11 +435,43 @@ double gaussian(uint64_t key) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
 }
 
+// A soft lens: values (width x height) blurred by a Gaussian of sigma px,
+// the picture's edge repeated beyond it.
+void blur_values(std::vector<float> &values, int width, int height,
+                 double sigma) {
+  const int radius = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<float> weights(2 * radius + 1);
+  double total = 0.0;
+  for (int k = -radius; k <= radius; k++)
+    total += weights[k + radius] =
+        static_cast<float>(std::exp(-k * k / (2 * sigma * sigma)));
+  for (float &w : weights) w = static_cast<float>(w / total);
+  std::vector<float> pass(values.size());
+  for (int y = 0; y < height; y++)
+    for (int x = 0; x < width; x++) {
+      float sum = 0.0f;
+      for (int k = -radius; k <= radius; k++)
+        sum += weights[k + radius] * values[static_cast<size_t>(y) * width +
+                                            std::clamp(x + k, 0, width - 1)];
+      pass[static_cast<size_t>(y) * width + x] = sum;
+    }
+  for (int y = 0; y < height; y++)
+    for (int x = 0; x < width; x++) {
+      float sum = 0.0f;
+      for (int k = -radius; k <= radius; k++)
+        sum +=
+            weights[k + radius] *
+            pass[static_cast<size_t>(std::clamp(y + k, 0, height - 1)) * width +
+                 x];
+      values[static_cast<size_t>(y) * width + x] = sum;
+    }
+}
+
 const char *check_params(const ReldispSceneParams &p) {
   // Read as an int: a C caller may store any value in the enum field.
   int scenario;
   std::memcpy(&scenario, &p.scenario, sizeof(scenario));
-  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_SIDEWAYS)
+  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_STILL)
     return "unknown scenario";
   if (!(p.baseline > 0 && p.baseline <= 10))
     return "baseline must be in (0, 10] m";
@@ -412,6 +484,9 @@ const char *check_params(const ReldispSceneParams &p) {
     return "distance must be in [0.3, 5.5] m";
   if (!(p.noise >= 0 && p.noise <= 100)) return "noise must be in [0, 100]";
   if (!(p.flicker >= 0 && p.flicker <= 1)) return "flicker must be in [0, 1]";
+  if (!(p.gain >= 0.1 && p.gain <= 4)) return "gain must be in [0.1, 4]";
+  if (!(p.blur >= 0 && p.blur <= 10)) return "blur must be in [0, 10] px";
+  if (!(std::fabs(p.distortion) <= 0.5)) return "distortion must be within 0.5";
   return nullptr;
 }
 
@@ -429,6 +504,9 @@ void reldisp_scene_params_init_defaults(ReldispSceneParams *params) {
   params->distance = 1.0;
   params->noise = 0.0;
   params->flicker = 0.0;
+  params->gain = 1.0;
+  params->blur = 0.0;
+  params->distortion = 0.0;
 }
 
 ReldispScene *reldisp_scene_new(const ReldispSceneParams *params,
@@ -547,7 +625,8 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
       }
     }
 
-    const double gain = brightness_at(p, t);
+    if (p.blur > 0) blur_values(scene->values, width, height, p.blur);
+    const double gain = brightness_at(p, t) * p.gain;
     const uint64_t frame_key =
         splitmix(static_cast<uint64_t>(std::llround(t * 1e6)) * 2 +
                  static_cast<uint64_t>(view));
@@ -633,17 +712,21 @@ ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
       const Vec3 w = figure_point(f, pt[0], pt[1]);
       double ul, vl, ur, vr;
       if (!project(left, w, ul, vl) || !project(right, w, ur, vr)) continue;
-      // Only what the left camera sees counts.
-      if (vl < 0 || vl > height || ul < 0 || ul > width) continue;
-      if (ul < best_min) {
-        best_min = ul;
+      // Only what the left camera's picture shows counts, and which point is
+      // extreme there: through its lens.
+      double seen_u = ul, seen_v = vl;
+      distort_pixel(left, seen_u, seen_v);
+      if (seen_v < 0 || seen_v > height || seen_u < 0 || seen_u > width)
+        continue;
+      if (seen_u < best_min) {
+        best_min = seen_u;
         ft.leftmost_x[0] = ul;
         ft.leftmost_x[1] = ur;
         ft.leftmost_disparity = ul - ur;
         ft.leftmost_depth = w.z;
       }
-      if (ul > best_max) {
-        best_max = ul;
+      if (seen_u > best_max) {
+        best_max = seen_u;
         ft.rightmost_x[0] = ul;
         ft.rightmost_x[1] = ur;
         ft.rightmost_disparity = ul - ur;

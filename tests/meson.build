@@ -13,7 +13,7 @@ subdir('fuzz')
 gst_system_plugins = gst_dep.get_variable(pkgconfig : 'pluginsdir')
 test_plugins = ['coreelements', 'coretracers', 'app', 'videotestsrc',
   'videoconvertscale', 'videorate', 'videocrop', 'jpeg', 'avi', 'playback',
-  'typefindfunctions', 'compositor']
+  'typefindfunctions', 'compositor', 'x264', 'libav']
 test_plugin_dir = meson.current_build_dir() / 'gst-plugins'
 test_plugin_links = custom_target('test-plugin-links',
   output : 'gst-plugins.stamp',
@@ -102,6 +102,19 @@ test('install', sh,
   depends : [reldisp_plugin, test_plugin_links],
   is_parallel : false,
 )
+
+# What webcams do to the pictures: codecs, unequal cameras, a barrel lens.
+foreach case : ['mjpeg', 'mjpeg-still', 'h264', 'distortion']
+  env = environment(gst_test_env_vars)
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'webcam-' + case + '.registry')
+  test('e2e/webcam-' + case, python3,
+    args : [meson.current_source_dir() / 'e2e/webcam.py', case],
+    env : env,
+    timeout : 600,
+    suite : 'e2e',
+    depends : [reldisp_plugin, test_plugin_links],
+  )
+endforeach
 
 foreach scenario : ['stand', 'walk', 'rotate', 'flicker']
   env = environment(gst_test_env_vars)

@@ -149,7 +149,9 @@ enum
   PROP_SMOOTHING_BETA,
   PROP_TIME_OFFSET,
   PROP_ESTIMATE_TIME_OFFSET,
-  PROP_LAST_CORE = PROP_ESTIMATE_TIME_OFFSET,
+  PROP_K1,
+  PROP_K2,
+  PROP_LAST_CORE = PROP_K2,
   /* The element's own. */
   PROP_OUTPUT,
   PROP_ANNOTATE,
@@ -388,6 +390,27 @@ static const CoreProperty core_properties[] = {
         "Estimate the cameras' time offset from sideways motion and use it "
         "(off: time-offset as set)", G_TYPE_BOOLEAN,
       FIELD (estimate_time_offset), 0, 1, FALSE},
+  /**
+   * GstRelDisp:k1:
+   *
+   * Radial lens distortion k1 of both cameras (Brown-Conrady, in image
+   * coordinates normalised by the focal length from #GstRelDisp:hfov;
+   * negative is barrel, as in most webcams).  Taken out of the extremity
+   * coordinates, not out of the picture; needs #GstRelDisp:hfov.  OpenCV's
+   * calibrateCamera() gives it as the first distortion coefficient.
+   */
+  {PROP_K1, "k1", "Radial distortion k1",
+        "Radial lens distortion k1 in normalised image coordinates "
+        "(0 = none; needs hfov)", G_TYPE_DOUBLE, FIELD (k1), -1.0, 1.0,
+      FALSE},
+  /**
+   * GstRelDisp:k2:
+   *
+   * Radial lens distortion k2 (the r^4 term), as #GstRelDisp:k1.
+   */
+  {PROP_K2, "k2", "Radial distortion k2",
+      "Radial lens distortion k2 (the r^4 term) in normalised image "
+        "coordinates (0 = none)", G_TYPE_DOUBLE, FIELD (k2), -1.0, 1.0, FALSE},
 };
 
 #undef FIELD

@@ -73,6 +73,9 @@ enum
   PROP_DISTANCE,
   PROP_NOISE,
   PROP_FLICKER,
+  PROP_GAIN,
+  PROP_BLUR,
+  PROP_DISTORTION,
   PROP_IS_LIVE,
   PROP_POST_MESSAGES,
   PROP_TIME_OFFSET,
@@ -158,6 +161,9 @@ gst_reldisp_test_src_scenario_get_type (void)
     {RELDISP_SCENARIO_SIDEWAYS,
           "One figure walking sideways across the view at 2 m, 0.8 m/s",
         "sideways"},
+    {RELDISP_SCENARIO_STILL,
+          "One figure standing still at the stand distance (nothing moves)",
+        "still"},
     {0, NULL, NULL}
   };
 
@@ -300,6 +306,42 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
           1.0, scene_defaults.flicker, READY_PARAM_FLAGS));
 
   /**
+   * GstRelDispTestSrc:gain:
+   *
+   * This camera's brightness as a multiple of the scene's: two webcams
+   * seldom agree on exposure and gain.
+   */
+  g_object_class_install_property (gobject_class, PROP_GAIN,
+      g_param_spec_double ("gain", "Gain",
+          "Brightness of this view in times the scene's (exposure and gain)",
+          0.1, 4.0, scene_defaults.gain, READY_PARAM_FLAGS));
+
+  /**
+   * GstRelDispTestSrc:blur:
+   *
+   * A softer lens (or one out of focus): sigma of a Gaussian blur of this
+   * view, pixels.
+   */
+  g_object_class_install_property (gobject_class, PROP_BLUR,
+      g_param_spec_double ("blur", "Blur",
+          "Softness of this view's lens, Gaussian sigma in pixels", 0.0, 10.0,
+          scene_defaults.blur, READY_PARAM_FLAGS));
+
+  /**
+   * GstRelDispTestSrc:distortion:
+   *
+   * Radial lens distortion k1 (Brown-Conrady, normalised image
+   * coordinates; negative is barrel, as in most webcams).  The truth stays
+   * that of the ideal camera, so that reldisp's #GstRelDisp:k1 can be
+   * checked against it.
+   */
+  g_object_class_install_property (gobject_class, PROP_DISTORTION,
+      g_param_spec_double ("distortion", "Distortion",
+          "Radial lens distortion k1 in normalised image coordinates "
+          "(negative: barrel)", -0.5, 0.5, scene_defaults.distortion,
+          READY_PARAM_FLAGS));
+
+  /**
    * GstRelDispTestSrc:is-live:
    *
    * Act as a live source (frames on the clock, like a camera).
@@ -435,6 +477,15 @@ gst_reldisp_test_src_set_property (GObject * object, guint prop_id,
     case PROP_FLICKER:
       scene->flicker = g_value_get_double (value);
       break;
+    case PROP_GAIN:
+      scene->gain = g_value_get_double (value);
+      break;
+    case PROP_BLUR:
+      scene->blur = g_value_get_double (value);
+      break;
+    case PROP_DISTORTION:
+      scene->distortion = g_value_get_double (value);
+      break;
     case PROP_IS_LIVE:
       GST_OBJECT_UNLOCK (self);
       gst_base_src_set_live (GST_BASE_SRC (self), g_value_get_boolean (value));
@@ -494,6 +545,15 @@ gst_reldisp_test_src_get_property (GObject * object, guint prop_id,
       break;
     case PROP_FLICKER:
       g_value_set_double (value, scene->flicker);
+      break;
+    case PROP_GAIN:
+      g_value_set_double (value, scene->gain);
+      break;
+    case PROP_BLUR:
+      g_value_set_double (value, scene->blur);
+      break;
+    case PROP_DISTORTION:
+      g_value_set_double (value, scene->distortion);
       break;
     case PROP_POST_MESSAGES:
       g_value_set_boolean (value, self->settings.post_messages);

@@ -31,7 +31,7 @@ check_suites = {
     'test_only_the_plugins_the_tests_use',
   ]],
   'reldisp-properties' : ['elements/reldisp-properties.c', [
-    'test_ranges_within_the_cores_check',
+    'test_ranges_within_the_cores_check', 'test_lens_distortion_needs_hfov',
     'test_controlled_property_takes_effect', 'test_blurbs_name_units',
   ]],
   'reldisp-objects' : ['elements/reldisp-objects.c', [

@@ -75,6 +75,10 @@ GST_START_TEST (test_ranges_within_the_cores_check)
       what = g_strdup_printf ("%s=%s", pspec->name, contents);
       g_free (contents);
       g_object_set_property (G_OBJECT (st.left->element), pspec->name, &value);
+      /* The lens terms are in coordinates normalised by the focal length,
+       * which comes from hfov: they need it (the next test). */
+      if (g_str_has_prefix (pspec->name, "k"))
+        g_object_set (st.left->element, "hfov", 60.0, NULL);
       stereo_set_caps (&st, "GRAY8", "GRAY8", WIDTH, HEIGHT, 30, 30);
       for (i = 0; i < 3; i++) {
         push_pair (&st, i, GST_VIDEO_FORMAT_GRAY8, GST_VIDEO_FORMAT_GRAY8);
@@ -87,10 +91,40 @@ GST_START_TEST (test_ranges_within_the_cores_check)
       checked++;
     }
   }
-  /* 18 numeric core parameters, both ends. */
-  fail_unless (checked >= 36, "%u ends checked", checked);
+  /* 20 numeric core parameters, both ends. */
+  fail_unless (checked >= 40, "%u ends checked", checked);
   g_free (specs);
   gst_object_unref (probe);
+}
+
+GST_END_TEST;
+
+/* k1 without hfov cannot be applied: the element says so, naming both. */
+GST_START_TEST (test_lens_distortion_needs_hfov)
+{
+  Stereo st = stereo_new (FALSE);
+  GstMessage *msg;
+  GError *err = NULL;
+  gchar *debug = NULL;
+
+  g_object_set (st.left->element, "k1", -0.2, NULL);
+  stereo_set_caps (&st, "GRAY8", "GRAY8", WIDTH, HEIGHT, 30, 30);
+  fail_unless_equals_int (gst_harness_push (st.left, make_frame (0, 0,
+              GST_VIDEO_FORMAT_GRAY8, WIDTH, HEIGHT, T (0), DUR (0, 1))),
+      GST_FLOW_OK);
+  gst_harness_push (st.right, make_frame (1, 0, GST_VIDEO_FORMAT_GRAY8, WIDTH,
+          HEIGHT, T (0), DUR (0, 1)));
+  msg = gst_bus_timed_pop_filtered (st.bus, 10 * GST_SECOND, GST_MESSAGE_ERROR);
+  fail_unless (msg != NULL, "no error for k1 without hfov");
+  gst_message_parse_error (msg, &err, &debug);
+  fail_unless (strstr (err->message, "k1") && strstr (err->message, "hfov"),
+      "the error does not name k1 and hfov: %s", err->message);
+  fail_unless (debug && strstr (debug, "reldisp_analyzer_set_params"),
+      "the debug text does not name the call: %s", debug);
+  g_error_free (err);
+  g_free (debug);
+  gst_message_unref (msg);
+  stereo_free (&st);
 }
 
 GST_END_TEST;
@@ -143,7 +177,7 @@ names_a_unit (const gchar * blurb)
 {
   static const gchar *units[] = {
     "pixel", "px", "metre", "degree", "second", "grey level", "hz",
-    "objects", "standard deviation", "fraction",
+    "objects", "standard deviation", "fraction", "times", "normalised",
   };
   gchar *lower = g_ascii_strdown (blurb, -1);
   gboolean found = FALSE;
@@ -200,6 +234,7 @@ reldisp_properties_suite (void)
 
   suite_add_tcase (s, tc);
   tcase_add_test (tc, test_ranges_within_the_cores_check);
+  tcase_add_test (tc, test_lens_distortion_needs_hfov);
   tcase_add_test (tc, test_controlled_property_takes_effect);
   tcase_add_test (tc, test_blurbs_name_units);
   return s;
