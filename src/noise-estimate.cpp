@@ -109,15 +109,33 @@ void estimate_block_noise(const FramePair &pair, uint16_t gain_q8,
       a[dy] = pair.cur_row(y0 + dy);
       b[dy] = pair.ref_row(y0 + dy);
     }
-    for (int x0 = 0; x0 + kBlockSize <= pair.width; x0 += kBlockSize) {
-      int sum = 0;
-      for (int dy = 0; dy < kBlockSize; dy++)
-        for (int x = x0; x < x0 + kBlockSize; x++) {
-          const int reference =
-              gain_q8 == 256 ? b[dy][x] : kernels::scaled(b[dy][x], gain_q8);
-          sum += std::abs(a[dy][x] - reference);
+    // A chunk of columns at a time: the column sums of |difference| over
+    // the band's rows (a loop the compiler vectorises), then the blocks'.
+    constexpr int kChunk = 256;
+    static_assert(kChunk % kBlockSize == 0, "chunks hold whole blocks");
+    uint16_t columns[kChunk];
+    const int used = blocks_x * kBlockSize;
+    for (int x0 = 0; x0 < used; x0 += kChunk) {
+      const int n = std::min(kChunk, used - x0);
+      for (int x = 0; x < n; x++) columns[x] = 0;
+      for (int dy = 0; dy < kBlockSize; dy++) {
+        const uint8_t *cur = a[dy] + x0, *ref = b[dy] + x0;
+        if (gain_q8 == 256) {
+          for (int x = 0; x < n; x++)
+            columns[x] = static_cast<uint16_t>(
+                columns[x] + std::abs(cur[x] - static_cast<int>(ref[x])));
+        } else {
+          for (int x = 0; x < n; x++)
+            columns[x] = static_cast<uint16_t>(
+                columns[x] +
+                std::abs(cur[x] - kernels::scaled(ref[x], gain_q8)));
         }
-      sums[std::min(sum, kBlockSumBins - 1)]++;
+      }
+      for (int x = 0; x < n; x += kBlockSize) {
+        const int sum =
+            columns[x] + columns[x + 1] + columns[x + 2] + columns[x + 3];
+        sums[std::min(sum, kBlockSumBins - 1)]++;
+      }
     }
   }
   const uint64_t sampled = static_cast<uint64_t>(bands) * blocks_x;
