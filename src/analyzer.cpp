@@ -193,7 +193,8 @@ ReldispCameraMotion region_motion(const ReldispCameraMotion &camera,
 // Pairs the cameras' regions into objects, follows them, and orders them
 // nearest valid first.
 void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
-                  const reldisp::ExposureTimes &times, ReldispResult *result) {
+                  const reldisp::ExposureTimes &times,
+                  const reldisp::StereoViews *views, ReldispResult *result) {
   const ReldispParams &p = a->params;
   int pieces_left[RELDISP_MAX_OBJECTS] = {0};
   int pieces_right[RELDISP_MAX_OBJECTS] = {0};
@@ -219,7 +220,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
   } else {
     const auto matches = reldisp::match_regions(
         p, width, result->regions[0], static_cast<int>(result->n_regions[0]),
-        result->regions[1], static_cast<int>(result->n_regions[1]));
+        result->regions[1], static_cast<int>(result->n_regions[1]), views);
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
       ReldispObject &o = result->objects[n++];
@@ -379,7 +380,11 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
       times.reference[c] = a->reference_exposure[c] * 1e-9;
       a->reference_exposure[c] = exposures[c];
     }
-    find_objects(a, width, timestamp, times, result);
+    // The pictures say whether a pair shows one thing; with a lens model the
+    // boxes are no longer picture coordinates.
+    const reldisp::StereoViews views{*frames[0], *frames[1]};
+    find_objects(a, width, timestamp, times, lens.distorts() ? nullptr : &views,
+                 result);
   }
   a->have_time = timestamp >= 0;
   a->reference_time = timestamp;

@@ -9,6 +9,7 @@ reldisp_core_sources = files(
   'objects.cpp',
   'time-offset.cpp',
   'lens.cpp',
+  'patch-agreement.cpp',
   'motion-kernels.cpp',
   'motion-kernels-baseline.cpp',
 )

@@ -82,6 +82,11 @@ constexpr int kMaxPieces = 3;
 constexpr double kPiecePenalty = 0.2;
 constexpr double kMinimumQuality = 0.02;
 
+// Two regions whose pictures correlate less than this at the pair's
+// disparity are not one thing (a textured figure against its own image
+// correlates well above it, even through compression and a softer lens).
+constexpr double kMinimumAgreement = 0.3;
+
 // Two objects are at the same depth when their disparities agree within
 // this many px or this fraction.
 constexpr double kSameDepthPixels = 1.5;
@@ -150,7 +155,8 @@ ReldispRegion union_of(const ReldispRegion *regions, int first, int n) {
 
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
 double pair_gain(const ReldispParams &params, double max_disparity,
-                 const ReldispRegion &l, const ReldispRegion &r) {
+                 const ReldispRegion &l, const ReldispRegion &r,
+                 const StereoViews *views) {
   const double ry0 = r.y0 + params.vertical_offset;
   const double ry1 = r.y1 + params.vertical_offset;
   const double lh = l.y1 - l.y0, rh = r.y1 - r.y0;
@@ -175,7 +181,26 @@ double pair_gain(const ReldispParams &params, double max_disparity,
     if (difference > allowed) return 0.0;
     cost += difference / allowed;
   }
-  return 1.0 - 0.5 * std::min(cost, 1.5);
+  double quality = 1.0 - 0.5 * std::min(cost, 1.5);
+  // The pictures, where the pair says where to compare them: at an
+  // extremity pair clear of the borders, on the rows the boxes give.
+  const bool placed = (!l.left_at_border && !r.left_at_border) ||
+                      (!l.right_at_border && !r.right_at_border);
+  if (views && placed) {
+    const bool rows_placed = !l.top_at_border && !r.top_at_border &&
+                             !l.bottom_at_border && !r.bottom_at_border;
+    const double dy = rows_placed ? 0.5 * ((l.y0 - r.y0) + (l.y1 - r.y1))
+                                  : params.vertical_offset;
+    const Agreement agreement =
+        patch_agreement(*views, l, pair_disparity(l, r), dy);
+    if (std::isfinite(agreement.correlation)) {
+      // Pictures that do not correlate near the pair's disparity are not
+      // the same thing seen twice.
+      if (agreement.correlation < kMinimumAgreement) return 0.0;
+      quality *= 0.5 + 0.5 * agreement.correlation;
+    }
+  }
+  return quality;
 }
 
 // The disparity of a match from its extremity pairs clear of the borders;
@@ -243,8 +268,8 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
 
 std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
                                        const ReldispRegion *left, int n_left,
-                                       const ReldispRegion *right,
-                                       int n_right) {
+                                       const ReldispRegion *right, int n_right,
+                                       const StereoViews *views) {
   const double max_disparity =
       params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
   // An order-preserving assignment of most gain (quality times the motion
@@ -277,7 +302,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
         for (int b = 1; b <= std::min(j, kMaxPieces); b++) {
           const ReldispRegion l = union_of(left, i - a, a);
           const ReldispRegion r = union_of(right, j - b, b);
-          double g = pair_gain(params, max_disparity, l, r);
+          double g = pair_gain(params, max_disparity, l, r, views);
           if (g <= 0.0) continue;
           // Weighed by how much motion the match explains.
           g = std::max(kMinimumQuality, g - kPiecePenalty * (a + b - 2)) *

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "patch-agreement.hpp"
 #include "reldisp-core.h"
 #include "time-offset.hpp"
 
@@ -45,10 +46,13 @@ struct RegionMatch {
 };
 
 // The objects among the regions (each camera's sorted left to right), in the
-// same left-to-right order in both views.
+// same left-to-right order in both views.  With views (may be null), a pair
+// whose pictures disagree where it says they show the same thing is
+// refused, and better agreement ranks a pair higher.
 std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
                                        const ReldispRegion *left, int n_left,
-                                       const ReldispRegion *right, int n_right);
+                                       const ReldispRegion *right, int n_right,
+                                       const StereoViews *views);
 
 // When each camera's two differenced frames were exposed, by their
 // timestamps (s): the extremities of a moving object come from both, the

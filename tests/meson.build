@@ -111,7 +111,9 @@ foreach case : ['mjpeg', 'mjpeg-still', 'h264', 'distortion']
     args : [meson.current_source_dir() / 'e2e/webcam.py', case],
     env : env,
     timeout : 600,
-    suite : 'e2e',
+    # Long runs of code that the core and element suites also cover: kept
+    # out of the sanitizer runs of suite e2e.
+    suite : 'webcam',
     depends : [reldisp_plugin, test_plugin_links],
   )
 endforeach

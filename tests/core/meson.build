@@ -21,6 +21,9 @@ core_suites = {
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
   ]],
+  'webcam' : ['test-webcam.cpp', 300, [
+    'barrel-lens', 'lens-needs-hfov', 'blocky-noise',
+  ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',
   ]],

@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+
+#include "patch-agreement.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+
+namespace reldisp {
+
+namespace {
+
+// Samples across and down the box: enough for a stable correlation, few
+// enough to compare every candidate pair of a frame.
+constexpr int kGrid = 16;
+
+constexpr int kSearch = kAgreementSearch;
+// Rows either side of the pair's vertical offset searched: the boxes' top
+// and bottom are as uncertain as their sides.
+constexpr int kSearchRows = 2;
+
+// Fewer samples than this say nothing.
+constexpr int kMinimumSamples = 24;
+
+// Below this standard deviation (grey levels) of the sampled left picture
+// the box is too flat for a correlation to mean anything.
+constexpr double kMinimumTexture = 4.0;
+
+// What is compared: the horizontal gradient (a central difference), not the
+// level, so that smooth shading (a wall's slow gradients) does not
+// correlate at any shift.
+inline int detail(const uint8_t *row, int x) { return row[x + 1] - row[x - 1]; }
+
+}  // namespace
+
+Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
+                          double disparity, double vertical_offset) {
+  const ReldispPlane &a = views.left, &b = views.right;
+  const int shift_x = static_cast<int>(std::lround(disparity));
+  const int shift_y = static_cast<int>(std::lround(vertical_offset));
+  // The part of the box whose partner lies inside the right picture at
+  // every searched shift.
+  const int x0 =
+      std::max({static_cast<int>(std::ceil(left.x0)), 0, shift_x + kSearch});
+  const int x1 = std::min({static_cast<int>(std::floor(left.x1)), a.width - 1,
+                           b.width + shift_x - kSearch - 1});
+  const int y0 = std::max({static_cast<int>(std::ceil(left.y0)), 0, shift_y});
+  const int y1 = std::min(
+      {static_cast<int>(std::floor(left.y1)), a.height, b.height + shift_y});
+  const Agreement none{std::numeric_limits<double>::quiet_NaN(), 0};
+  const int nx = std::min(kGrid, x1 - x0), ny = std::min(kGrid, y1 - y0);
+  if (nx < 1 || ny < 1 || nx * ny < kMinimumSamples) return none;
+
+  int xs[kGrid], ys[kGrid];
+  for (int k = 0; k < nx; k++)
+    xs[k] = x0 + static_cast<int>((k + 0.5) * (x1 - x0) / nx);
+  for (int k = 0; k < ny; k++)
+    ys[k] = y0 + static_cast<int>((k + 0.5) * (y1 - y0) / ny);
+  // The left samples, read once; integer gradients, so the sums are exact.
+  int va[kGrid * kGrid];
+  int64_t sa = 0, saa = 0;
+  for (int j = 0; j < ny; j++) {
+    const uint8_t *row = a.data + static_cast<ptrdiff_t>(ys[j]) * a.stride;
+    for (int i = 0; i < nx; i++) {
+      const int v = detail(row, xs[i]);
+      va[j * nx + i] = v;
+      sa += v;
+      saa += v * v;
+    }
+  }
+  const double n = nx * ny;
+  const double mean_a = sa / n;
+  const double var_a = saa / n - mean_a * mean_a;
+  if (var_a < kMinimumTexture * kMinimumTexture) return none;
+
+  // The correlation with the right picture moved by (s, t) px.
+  auto correlation_at = [&](int s, int t) {
+    int64_t sb = 0, sbb = 0, sab = 0;
+    for (int j = 0; j < ny; j++) {
+      const uint8_t *rb =
+          b.data + static_cast<ptrdiff_t>(ys[j] - shift_y + t) * b.stride;
+      const int *row_a = va + j * nx;
+      for (int i = 0; i < nx; i++) {
+        const int vb = detail(rb, xs[i] - shift_x + s);
+        sb += vb;
+        sbb += vb * vb;
+        sab += row_a[i] * vb;
+      }
+    }
+    const double mean_b = sb / n;
+    const double var_b = sbb / n - mean_b * mean_b;
+    if (var_b <= 0.0) return -1.0;
+    return (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b);
+  };
+  // Along the row first, then the rows either side at the best shift: the
+  // boxes' rows are more certain than a mover's columns.
+  Agreement best{-1.0, 0};
+  for (int s = -kSearch; s <= kSearch; s++) {
+    const double c = correlation_at(s, 0);
+    // The shift nearest the pair's disparity wins a tie.
+    if (c > best.correlation ||
+        (c == best.correlation && std::abs(s) < std::abs(best.shift)))
+      best = {c, s};
+  }
+  for (int t = -kSearchRows; t <= kSearchRows; t++)
+    if (t != 0)
+      best.correlation =
+          std::max(best.correlation, correlation_at(best.shift, t));
+  return best;
+}
+
+}  // namespace reldisp

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// Whether two regions, one per camera, show the same thing: the two
+// pictures compared where the pair says they do, as evidence for region
+// matching beyond boxes that happen to agree.
+
+#pragma once
+
+#include <cmath>
+
+#include "reldisp-core.h"
+
+namespace reldisp {
+
+// The two cameras' current pictures (both the same size).
+struct StereoViews {
+  ReldispPlane left, right;
+};
+
+struct Agreement {
+  // The normalised cross-correlation (-1..1), NaN when the left box has
+  // too little texture (or too few pixels) to tell.
+  double correlation;
+  int shift;  // px from the pair's disparity where it is best
+};
+
+// The left picture inside the left region's box against the right picture
+// at the pair's disparity (left x - disparity, left y - vertical_offset),
+// the best within kAgreementSearch px of that disparity: a moving object's
+// extremities come partly from the reference frames, and free-running
+// cameras expose the two pictures apart.
+constexpr int kAgreementSearch = 8;
+Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
+                          double disparity, double vertical_offset);
+
+}  // namespace reldisp

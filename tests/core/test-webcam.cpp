@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// What webcams do to the pictures, in the core: a barrel lens (k1), and
+// the blocky, heavy-tailed noise of compressed video on a still scene.
+
+#include <glib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "reldisp-core.h"
+#include "reldisp-scene.h"
+#include "scene-truth.hpp"
+
+namespace {
+
+constexpr int kWidth = 640;
+constexpr int kHeight = 480;
+constexpr double kFps = 30.0;
+constexpr double kBarrel = -0.2;
+constexpr double kBlockStepScale = 1.0;  // grey levels
+
+struct LensErrors {
+  int outer = 0;  // valid objects reaching the outer fifth of the picture
+  double median = 0.0;
+};
+
+// The sideways walker through two barrel lenses, measured with params.
+LensErrors play_through_lens(const ReldispParams &params) {
+  ReldispSceneParams sp;
+  reldisp_scene_params_init_defaults(&sp);
+  sp.scenario = RELDISP_SCENARIO_SIDEWAYS;
+  sp.noise = 1.0;
+  sp.distortion = kBarrel;
+  ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
+  ReldispAnalyzer *analyzer = reldisp_analyzer_new(&params, nullptr);
+  g_assert_nonnull(scene);
+  g_assert_nonnull(analyzer);
+  std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+  std::vector<double> errors;
+  for (int i = 0; i < 150; i++) {
+    const double t = i / kFps;
+    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, kWidth,
+                                         kHeight, l.data(), kWidth, nullptr, 0),
+                    ==, RELDISP_OK);
+    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t, kWidth,
+                                         kHeight, r.data(), kWidth, nullptr, 0),
+                    ==, RELDISP_OK);
+    const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
+    const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
+    ReldispResult result;
+    g_assert_cmpint(reldisp_analyzer_process(analyzer, &pl, &pr,
+                                             std::llround(t * 1e9), &result),
+                    ==, RELDISP_OK);
+    if (result.n_objects == 0 || !result.objects[0].valid) continue;
+    const ReldispObject &o = result.objects[0];
+    // The left view's box, through the lens: within the middle three
+    // fifths the lens changes little.
+    if (o.left.x0 > 0.2 * kWidth && o.left.x1 < 0.8 * kWidth) continue;
+    ReldispSceneTruth truth;
+    g_assert_cmpint(reldisp_scene_truth(scene, t, kWidth, kHeight, &truth), ==,
+                    RELDISP_OK);
+    errors.push_back(
+        std::fabs(o.raw_disparity - truth_disparity(o, truth.figures[0])));
+  }
+  LensErrors e;
+  e.outer = static_cast<int>(errors.size());
+  if (!errors.empty()) {
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2,
+                     errors.end());
+    e.median = errors[errors.size() / 2];
+  }
+  reldisp_analyzer_free(analyzer);
+  reldisp_scene_free(scene);
+  return e;
+}
+
+ReldispParams camera_params() {
+  ReldispParams p;
+  reldisp_params_init_defaults(&p);
+  p.baseline = 0.08;
+  p.hfov = 60.0;
+  return p;
+}
+
+// k1 brings the extremities near the edges back to where a pinhole camera
+// sees them; without it the barrel shrinks their disparity.
+void test_barrel_lens() {
+  ReldispParams plain = camera_params();
+  ReldispParams corrected = camera_params();
+  corrected.k1 = kBarrel;
+  const LensErrors without = play_through_lens(plain);
+  const LensErrors with = play_through_lens(corrected);
+  g_test_message(
+      "outer fifth: %d objects, median error %.3f px with k1, "
+      "%d objects, %.3f px without",
+      with.outer, with.median, without.outer, without.median);
+  g_assert_cmpint(with.outer, >=, 20);
+  g_assert_cmpfloat(with.median, <=, 0.5);
+  g_assert_cmpfloat(without.median, >, 1.0);
+}
+
+void test_lens_needs_hfov() {
+  ReldispParams p;
+  reldisp_params_init_defaults(&p);
+  p.k1 = -0.1;
+  const char *why = nullptr;
+  g_assert_cmpint(reldisp_params_validate(&p, &why), ==,
+                  RELDISP_ERROR_INVALID_PARAMS);
+  g_assert_nonnull(strstr(why, "hfov"));
+  p.hfov = 60.0;
+  g_assert_cmpint(reldisp_params_validate(&p, &why), ==, RELDISP_OK);
+  p.k2 = 1.5;
+  g_assert_cmpint(reldisp_params_validate(&p, &why), ==,
+                  RELDISP_ERROR_INVALID_PARAMS);
+}
+
+// A still scene whose frames change as a codec's do: whole 8x8 blocks
+// shift by a heavy-tailed step each frame, over independent sensor noise.
+// Nothing moves, so no object may be reported.
+void test_blocky_noise_is_not_motion() {
+  ReldispSceneParams sp;
+  reldisp_scene_params_init_defaults(&sp);
+  sp.scenario = RELDISP_SCENARIO_STILL;
+  sp.distance = 2.0;
+  ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
+  g_assert_nonnull(scene);
+  std::vector<uint8_t> base[2], frame[2];
+  for (int c = 0; c < 2; c++) {
+    base[c].resize(kWidth * kHeight);
+    frame[c].resize(kWidth * kHeight);
+    g_assert_cmpint(
+        reldisp_scene_render(scene, static_cast<ReldispCamera>(c), 0.0, kWidth,
+                             kHeight, base[c].data(), kWidth, nullptr, 0),
+        ==, RELDISP_OK);
+  }
+  ReldispParams params = camera_params();
+  ReldispAnalyzer *analyzer = reldisp_analyzer_new(&params, nullptr);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> pixel(0.0, 1.0);
+  // Laplace-distributed steps (an exponential magnitude with a random
+  // sign), scaled like jpegenc quality 50 of this scene with sensor noise
+  // 2: a 4x4 block's mean |difference| spreads by about 1 level.  The tail
+  // is heavier than jpegenc's: a frame's largest block lies some 9 spreads
+  // out, against 5.  (Student's t with 3 degrees of freedom, heavier still,
+  // does make false objects.)
+  std::exponential_distribution<double> magnitude(1.0 / kBlockStepScale);
+  std::bernoulli_distribution sign(0.5);
+  int reported = 0, moving_frames = 0;
+  for (int i = 0; i < 300; i++) {
+    for (int c = 0; c < 2; c++) {
+      for (int by = 0; by < kHeight; by += 8)
+        for (int bx = 0; bx < kWidth; bx += 8) {
+          const double step = (sign(rng) ? 1 : -1) * magnitude(rng);
+          for (int y = by; y < by + 8; y++)
+            for (int x = bx; x < bx + 8; x++) {
+              const size_t k = static_cast<size_t>(y) * kWidth + x;
+              const double v = base[c][k] + step + pixel(rng);
+              frame[c][k] =
+                  static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+            }
+        }
+    }
+    const ReldispPlane pl{frame[0].data(), kWidth, kHeight, kWidth};
+    const ReldispPlane pr{frame[1].data(), kWidth, kHeight, kWidth};
+    ReldispResult result;
+    g_assert_cmpint(
+        reldisp_analyzer_process(analyzer, &pl, &pr,
+                                 static_cast<int64_t>(i * 1e9 / kFps), &result),
+        ==, RELDISP_OK);
+    moving_frames += result.cameras[0].motion || result.cameras[1].motion;
+    for (uint32_t k = 0; k < result.n_objects; k++)
+      reported += result.objects[k].valid;
+  }
+  g_test_message("blocky noise: %d frames with motion, %d valid objects",
+                 moving_frames, reported);
+  // Single blocks may pass as motion in one camera; no object may come of
+  // them.
+  g_assert_cmpint(reported, ==, 0);
+  reldisp_analyzer_free(analyzer);
+  reldisp_scene_free(scene);
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  g_test_init(&argc, &argv, nullptr);
+  g_test_add_func("/webcam/barrel-lens", test_barrel_lens);
+  g_test_add_func("/webcam/lens-needs-hfov", test_lens_needs_hfov);
+  g_test_add_func("/webcam/blocky-noise", test_blocky_noise_is_not_motion);
+  return g_test_run();
+}
