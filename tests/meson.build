@@ -104,7 +104,7 @@ test('install', sh,
 )
 
 # What webcams do to the pictures: codecs, unequal cameras, a barrel lens.
-foreach case : ['mjpeg', 'mjpeg-still', 'h264', 'distortion']
+foreach case : ['mjpeg', 'mjpeg-still', 'mixed', 'h264', 'distortion']
   env = environment(gst_test_env_vars)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'webcam-' + case + '.registry')
   test('e2e/webcam-' + case, python3,

@@ -10,6 +10,7 @@ that is not there), counted before any median.
   webcam.py mjpeg       jpegenc quality 50, 75, 90: >= 85 % of frames valid,
                         median error <= 0.5 px, distance <= 5 %
   webcam.py mjpeg-still nothing moves, 1000 frames per quality: no valid report
+  webcam.py mixed       a colour MJPEG camera beside a grey raw one: as mjpeg
   webcam.py h264        x264enc at 1 Mbit/s: as mjpeg, and its still scene
   webcam.py distortion  a barrel lens (k1 = -0.2): distance error in the outer
                         fifth of the picture <= 3 % with k1 set
@@ -44,12 +45,15 @@ def codec_h264(kbits):
 
 
 def pipeline(scenario, frames, codec, src_extra="", reldisp_extra="",
-             left=LEFT_CAMERA, right=RIGHT_CAMERA):
+             left=LEFT_CAMERA, right=RIGHT_CAMERA, right_codec=None,
+             left_caps=CAPS):
+    right_codec = codec if right_codec is None else right_codec
     return (
         f"reldisptestsrc view=left scenario={scenario} num-buffers={frames} "
-        f"post-messages=true {src_extra} {left} ! {CAPS} ! {codec} r.sink_left "
+        f"post-messages=true {src_extra} {left} ! {left_caps} ! {codec} "
+        "r.sink_left "
         f"reldisptestsrc view=right scenario={scenario} num-buffers={frames} "
-        f"{src_extra} {right} ! {CAPS} ! {codec} r.sink_right "
+        f"{src_extra} {right} ! {CAPS} ! {right_codec} r.sink_right "
         f"reldisp name=r baseline={BASELINE} hfov={HFOV} {reldisp_extra} ! "
         "fakesink")
 
@@ -124,10 +128,11 @@ def check(condition, message):
     return condition
 
 
-def check_moving(label, codec):
+def check_moving(label, codec, scenarios=("two", "walk", "sideways"),
+                 **views):
     good = True
-    for scenario in ("two", "walk", "sideways"):
-        s = score(run(pipeline(scenario, 150, codec)))
+    for scenario in scenarios:
+        s = score(run(pipeline(scenario, 150, codec, **views)))
         name = f"{label} {scenario}"
         good &= check(s["valid"] >= 0.85 * s["frames"],
                       f"{name}: {s['valid']} of {s['frames']} frames valid")
@@ -164,6 +169,15 @@ def mjpeg_still():
     for quality in (50, 75, 90):
         good &= check_still(f"MJPEG q={quality}", codec_jpeg(quality))
     return good
+
+
+def mixed():
+    # A colour MJPEG camera beside a grey raw one: reldisp reads the luma
+    # of each as it comes.
+    return check_moving(
+        "colour MJPEG q=75 left, grey raw right", codec_jpeg(75),
+        ("two", "sideways"), right_codec="",
+        left_caps=CAPS.replace("GRAY8", "BGRx"))
 
 
 def h264():
@@ -205,8 +219,8 @@ def distortion():
 
 def main():
     Gst.init(None)
-    cases = {"mjpeg": mjpeg, "mjpeg-still": mjpeg_still, "h264": h264,
-             "distortion": distortion}
+    cases = {"mjpeg": mjpeg, "mjpeg-still": mjpeg_still, "mixed": mixed,
+             "h264": h264, "distortion": distortion}
     if len(sys.argv) != 2 or sys.argv[1] not in cases:
         sys.exit(__doc__)
     sys.exit(0 if cases[sys.argv[1]]() else 1)
