@@ -42,13 +42,14 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
   const int shift_y = static_cast<int>(std::lround(vertical_offset));
   // The part of the box whose partner lies inside the right picture at
   // every searched shift.
-  const int x0 =
-      std::max({static_cast<int>(std::ceil(left.x0)), 0, shift_x + kSearch});
+  const int x0 = std::max(
+      {static_cast<int>(std::ceil(left.x0)), 1, shift_x + kSearch + 1});
   const int x1 = std::min({static_cast<int>(std::floor(left.x1)), a.width - 1,
                            b.width + shift_x - kSearch - 1});
-  const int y0 = std::max({static_cast<int>(std::ceil(left.y0)), 0, shift_y});
-  const int y1 = std::min(
-      {static_cast<int>(std::floor(left.y1)), a.height, b.height + shift_y});
+  const int y0 = std::max(
+      {static_cast<int>(std::ceil(left.y0)), 0, shift_y + kSearchRows});
+  const int y1 = std::min({static_cast<int>(std::floor(left.y1)), a.height,
+                           b.height + shift_y - kSearchRows});
   const Agreement none{std::numeric_limits<double>::quiet_NaN(), 0};
   const int nx = std::min(kGrid, x1 - x0), ny = std::min(kGrid, y1 - y0);
   if (nx < 1 || ny < 1 || nx * ny < kMinimumSamples) return none;

@@ -22,7 +22,7 @@ core_suites = {
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
   ]],
   'webcam' : ['test-webcam.cpp', 300, [
-    'barrel-lens', 'lens-needs-hfov', 'blocky-noise',
+    'barrel-lens', 'lens-needs-hfov', 'blocky-noise', 'agreement-bounds',
   ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "patch-agreement.hpp"
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
 #include "scene-truth.hpp"
@@ -185,6 +186,37 @@ void test_blocky_noise_is_not_motion() {
   reldisp_scene_free(scene);
 }
 
+// The picture evidence reads only inside both pictures, whatever boxes,
+// disparities and offsets it is given (the sanitizer runs check the reads;
+// the pictures are allocated to their exact size).
+void test_agreement_stays_inside() {
+  const int w = 97, h = 61;
+  std::vector<uint8_t> left(w * h), right(w * h);
+  std::mt19937 rng(3);
+  for (uint8_t &v : left) v = static_cast<uint8_t>(rng());
+  for (uint8_t &v : right) v = static_cast<uint8_t>(rng());
+  const reldisp::StereoViews views{{left.data(), w, h, w},
+                                   {right.data(), w, h, w}};
+  std::uniform_real_distribution<double> position(-40.0, 140.0);
+  int measured = 0;
+  for (int i = 0; i < 20000; i++) {
+    ReldispRegion box{};
+    box.x0 = position(rng);
+    box.x1 = box.x0 + position(rng) + 40.0;
+    box.y0 = position(rng);
+    box.y1 = box.y0 + position(rng) + 40.0;
+    const reldisp::Agreement a = reldisp::patch_agreement(
+        views, box, position(rng) - 50.0, (position(rng) - 50.0) / 4.0);
+    if (std::isfinite(a.correlation)) {
+      g_assert_cmpfloat(a.correlation, <=, 1.0 + 1e-9);
+      g_assert_cmpint(std::abs(a.shift), <=, reldisp::kAgreementSearch);
+      measured++;
+    }
+  }
+  // Some of the boxes were measured, not all refused as outside.
+  g_assert_cmpint(measured, >, 100);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -192,5 +224,6 @@ int main(int argc, char **argv) {
   g_test_add_func("/webcam/barrel-lens", test_barrel_lens);
   g_test_add_func("/webcam/lens-needs-hfov", test_lens_needs_hfov);
   g_test_add_func("/webcam/blocky-noise", test_blocky_noise_is_not_motion);
+  g_test_add_func("/webcam/agreement-bounds", test_agreement_stays_inside);
   return g_test_run();
 }
