@@ -14,7 +14,8 @@ namespace reldisp {
 
 namespace {
 
-// median(|N(0, s^2)|) = s * Phi^-1(0.75).
+// Phi^-1(0.75): median(|N(0, s^2)|) = s times it, and so is a normal
+// variable's upper quartile above its median.
 constexpr double kHalfNormalMedian = 0.6744897502;
 
 // Enough rows for a stable median at any frame size, few enough to cost a
@@ -28,23 +29,25 @@ constexpr double kNegligibleGainChange = 0.002;
 // Darker pixels are too coarsely quantised to measure a gain on.
 constexpr int kGainMinimumLevel = 32;
 
-// Interpolated median of a histogram of integer levels first..first+n-1:
-// level k stands for [k - 0.5, k + 0.5) (level 0 for [0, 0.5) when it is
-// the lowest level of a histogram of magnitudes).
-double histogram_median(const uint32_t *histogram, int n, int first,
-                        uint32_t samples, bool magnitudes) {
+// The interpolated level below which fraction of a histogram's samples
+// lie; its levels are first..first+n-1, level k standing for [k - 0.5,
+// k + 0.5) (level 0 for [0, 0.5) when it is the lowest level of a histogram
+// of magnitudes).
+double histogram_quantile(const uint32_t *histogram, int n, int first,
+                          uint64_t samples, double fraction, bool magnitudes) {
+  const double target = samples * fraction;
   // Counted in integers: a sum in double would make each bin wait for the
   // one before it.
   uint64_t cumulative = 0;
   for (int i = 0; i < n; i++) {
     const uint64_t next = cumulative + histogram[i];
-    if (2 * next >= samples && histogram[i] > 0) {
+    if (static_cast<double>(next) >= target && histogram[i] > 0) {
       const int k = first + i;
       const bool zero_bin = magnitudes && k == 0;
       const double low = zero_bin ? 0.0 : k - 0.5;
       const double width = zero_bin ? 0.5 : 1.0;
-      return low + width * (samples * 0.5 - static_cast<double>(cumulative)) /
-                       histogram[i];
+      return low +
+             width * (target - static_cast<double>(cumulative)) / histogram[i];
     }
     cumulative = next;
   }
@@ -64,26 +67,6 @@ constexpr int kBlockSumBins = 2048;
 // blocks more than this many such deviations above the median are then left
 // out as moving.
 constexpr double kMovingBlockDeviations = 6.0;
-
-// Phi^-1(0.75): the upper quartile's distance from the median in
-// deviations.
-constexpr double kUpperQuartile = 0.6744897502;
-
-// The level below which a fraction of a histogram's samples lie
-// (interpolated as in histogram_median).
-double histogram_quantile(const uint32_t *histogram, int n, uint64_t samples,
-                          double fraction) {
-  const double target = samples * fraction;
-  uint64_t cumulative = 0;
-  for (int i = 0; i < n; i++) {
-    const uint64_t next = cumulative + histogram[i];
-    if (static_cast<double>(next) >= target && histogram[i] > 0)
-      return i - 0.5 +
-             (target - static_cast<double>(cumulative)) / histogram[i];
-    cumulative = next;
-  }
-  return n - 1;
-}
 
 // Rows between the sampled ones.
 int noise_sample_step(int width, int height) {
@@ -140,24 +123,24 @@ void estimate_block_noise(const FramePair &pair, uint16_t gain_q8,
   }
   const uint64_t sampled = static_cast<uint64_t>(bands) * blocks_x;
   const double median =
-      histogram_quantile(sums.data(), kBlockSumBins, sampled, 0.5);
+      histogram_quantile(sums.data(), kBlockSumBins, 0, sampled, 0.5, false);
   const double quartile =
-      histogram_quantile(sums.data(), kBlockSumBins, sampled, 0.75);
+      histogram_quantile(sums.data(), kBlockSumBins, 0, sampled, 0.75, false);
   const double cutoff =
       median + kMovingBlockDeviations *
-                   std::max(1.0, (quartile - median) / kUpperQuartile);
+                   std::max(1.0, (quartile - median) / kHalfNormalMedian);
   // The still blocks only.
   const int still_bins =
       std::clamp(static_cast<int>(std::floor(cutoff)) + 1, 1, kBlockSumBins);
   uint64_t still = 0;
   for (int i = 0; i < still_bins; i++) still += sums[i];
   const double still_median =
-      histogram_quantile(sums.data(), still_bins, still, 0.5);
+      histogram_quantile(sums.data(), still_bins, 0, still, 0.5, false);
   const double still_quartile =
-      histogram_quantile(sums.data(), still_bins, still, 0.75);
+      histogram_quantile(sums.data(), still_bins, 0, still, 0.75, false);
   constexpr double kPixels = kBlockSize * kBlockSize;
-  e.block_deviation =
-      std::max(0.0, still_quartile - still_median) / kUpperQuartile / kPixels;
+  e.block_deviation = std::max(0.0, still_quartile - still_median) /
+                      kHalfNormalMedian / kPixels;
 }
 
 }  // namespace
@@ -233,9 +216,9 @@ NoiseEstimate estimate_noise(const FramePair &pair) {
       }
     }
     // A histogram of whole bins: level k stands for [k - 0.5, k + 0.5).
-    e.gain =
-        0.5 + (histogram_median(ratios.data(), kRatioBins, 0, bright, false)) /
-                  1024.0;
+    e.gain = 0.5 + histogram_quantile(ratios.data(), kRatioBins, 0, bright, 0.5,
+                                      false) /
+                       1024.0;
   }
   if (std::fabs(e.gain - 1.0) < kNegligibleGainChange) e.gain = 1.0;
   e.gain_q8 =
@@ -261,9 +244,10 @@ NoiseEstimate estimate_noise(const FramePair &pair) {
   magnitudes[0] = signed_levels[255];
   for (int k = 1; k < 256; k++)
     magnitudes[k] = signed_levels[255 + k] + signed_levels[255 - k];
-  e.sigma = histogram_median(magnitudes.data(), 256, 0, samples, true) /
+  e.sigma = histogram_quantile(magnitudes.data(), 256, 0, samples, 0.5, true) /
             kHalfNormalMedian;
-  e.shift = histogram_median(signed_levels.data(), 511, -255, samples, false);
+  e.shift =
+      histogram_quantile(signed_levels.data(), 511, -255, samples, 0.5, false);
   estimate_block_noise(pair, e.gain_q8, e);
   return e;
 }
