@@ -27,6 +27,16 @@ Lens lens_of(const ReldispParams &params, int width, int height) {
   return lens;
 }
 
+void distort_point(const Lens &lens, double &x, double &y) {
+  if (!lens.distorts() || !(lens.focal > 0.0)) return;
+  const double xn = (x - lens.cx) / lens.focal;
+  const double yn = (y - lens.cy) / lens.focal;
+  const double r2 = xn * xn + yn * yn;
+  const double scale = 1.0 + lens.k1 * r2 + lens.k2 * r2 * r2;
+  x = lens.cx + lens.focal * xn * scale;
+  y = lens.cy + lens.focal * yn * scale;
+}
+
 bool undistort_point(const Lens &lens, double &x, double &y) {
   if (!lens.distorts() || !(lens.focal > 0.0)) return true;
   const double xd = (x - lens.cx) / lens.focal;

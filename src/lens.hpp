@@ -21,6 +21,10 @@ struct Lens {
 // picture of width x height.
 Lens lens_of(const ReldispParams &params, int width, int height);
 
+// Where the lens shows the point the ideal pinhole camera images at (x, y)
+// (px).
+void distort_point(const Lens &lens, double &x, double &y);
+
 // Where the ideal pinhole camera would have imaged the point the lens shows
 // at (x, y) (px).  False, leaving the point, where the distortion model does
 // not invert (a strong lens far outside its calibrated field).

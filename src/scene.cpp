@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "lens.hpp"
 #include "reldisp-scene.h"
 
 namespace {
@@ -130,33 +131,8 @@ struct Camera {
   double cos_yaw, sin_yaw;
   double focal;
   double cx, cy;
-  double k1;  // radial distortion, normalised coordinates
+  reldisp::Lens lens;  // its radial distortion about (cx, cy)
 };
-
-// The lens: an ideal pinhole image point (px) to where the distorted image
-// shows it, and back.
-void distort_pixel(const Camera &c, double &u, double &v) {
-  if (c.k1 == 0.0) return;
-  const double x = (u - c.cx) / c.focal, y = (v - c.cy) / c.focal;
-  const double scale = 1.0 + c.k1 * (x * x + y * y);
-  u = c.cx + c.focal * x * scale;
-  v = c.cy + c.focal * y * scale;
-}
-
-void undistort_pixel(const Camera &c, double &u, double &v) {
-  if (c.k1 == 0.0) return;
-  const double xd = (u - c.cx) / c.focal, yd = (v - c.cy) / c.focal;
-  // Fixed-point iteration: it contracts by about 2 |k1| r^2, well under 1
-  // for |k1| <= 0.5 inside the picture.
-  double x = xd, y = yd;
-  for (int k = 0; k < 12; k++) {
-    const double scale = 1.0 + c.k1 * (x * x + y * y);
-    x = xd / scale;
-    y = yd / scale;
-  }
-  u = c.cx + c.focal * x;
-  v = c.cy + c.focal * y;
-}
 
 bool in_capsule(double s, double y, double ax, double ay, double bx, double by,
                 double r) {
@@ -295,7 +271,10 @@ Camera camera_for(const ReldispSceneParams &p, int view, int width,
   c.focal = (width / 2.0) / std::tan(p.hfov * kDeg / 2);
   c.cx = width / 2.0;
   c.cy = height / 2.0 + (view == RELDISP_CAMERA_RIGHT ? p.vertical_shift : 0);
-  c.k1 = p.distortion;
+  c.lens.k1 = p.distortion;
+  c.lens.focal = c.focal;
+  c.lens.cx = c.cx;
+  c.lens.cy = c.cy;
   return c;
 }
 
@@ -335,7 +314,7 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
       "at the floor");
   // The rectangle's outline, sampled along its edges: a distorting lens
   // bends them, and the image of the outline bounds the image of the inside.
-  const int samples = cam.k1 == 0.0 ? 1 : 16;
+  const int samples = cam.lens.distorts() ? 16 : 1;
   double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
   for (int k = 0; k <= samples; k++) {
     const double t = static_cast<double>(k) / samples;
@@ -346,7 +325,7 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
       double u, v;
       if (!project(cam, figure_point(f, pt[0], pt[1]), u, v))
         return {0, 0, width, height};
-      distort_pixel(cam, u, v);
+      reldisp::distort_point(cam.lens, u, v);
       u0 = std::min(u0, u);
       u1 = std::max(u1, u);
       v0 = std::min(v0, v);
@@ -382,7 +361,7 @@ Sample cast(const _ReldispScene &scene, const Camera &cam,
             double wall = std::numeric_limits<double>::quiet_NaN()) {
   // Ray direction in world coordinates, through the ideal image point that
   // the lens shows at (u, v).
-  undistort_pixel(cam, u, v);
+  reldisp::undistort_point(cam.lens, u, v);
   const double xc = (u - cam.cx) / cam.focal, yc = -(v - cam.cy) / cam.focal;
   const double cs = cam.cos_yaw, sn = cam.sin_yaw;
   const Vec3 dir{xc * cs + sn, yc, -xc * sn + cs};
@@ -715,7 +694,7 @@ ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
       // Only what the left camera's picture shows counts, and which point is
       // extreme there: through its lens.
       double seen_u = ul, seen_v = vl;
-      distort_pixel(left, seen_u, seen_v);
+      reldisp::distort_point(left.lens, seen_u, seen_v);
       if (seen_v < 0 || seen_v > height || seen_u < 0 || seen_u > width)
         continue;
       if (seen_u < best_min) {
