@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -26,6 +27,15 @@ struct CalibrationPoint {
   double distance;
 };
 
+// A camera's frame that came without the other camera's (see
+// hold_unpaired_frame).
+struct HeldFrame {
+  bool present = false;
+  std::vector<uint8_t> pixels;
+  int width = 0, height = 0;
+  int64_t exposure = 0;  // ns
+};
+
 }  // namespace
 
 struct _ReldispAnalyzer {
@@ -37,6 +47,7 @@ struct _ReldispAnalyzer {
   int64_t reference_time = 0;
   // When each camera's reference frame was exposed (ns).
   int64_t reference_exposure[2] = {0, 0};
+  HeldFrame held[2];
   // The nearest valid object's recent disparities (the same id, oldest
   // first), for calibration.
   bool have_nearest = false;
@@ -218,9 +229,13 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
           result->regions[c][i].object = 0;
     }
   } else {
+    double skews[2];
+    a->tracker.skews(p, times, skews);
+    const double skew = std::max(std::fabs(skews[0]), std::fabs(skews[1]));
     const auto matches = reldisp::match_regions(
         p, width, result->regions[0], static_cast<int>(result->n_regions[0]),
-        result->regions[1], static_cast<int>(result->n_regions[1]), views);
+        result->regions[1], static_cast<int>(result->n_regions[1]), views,
+        skew);
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
       ReldispObject &o = result->objects[n++];
@@ -281,6 +296,54 @@ ReldispStatus fail(ReldispAnalyzer *a, ReldispStatus status,
   return status;
 }
 
+// Cameras at different rates: a frame of the faster camera that comes with
+// none of the slower one's is not analysed, but it may make the better
+// reference, the one exposed nearest the slower camera's reference.  Both
+// differences then span about the same interval, so both views' trailing
+// extremities are seen at about one instant and the regions agree in
+// width.  The frame is held (copied) until the camera's next frame shows
+// whether it was passed on: the same frame offered again (as an
+// aggregator repeats what it has not paired) is analysed as the current
+// one.  Frames of equal rates, or without times, are never held.
+void hold_unpaired_frame(ReldispAnalyzer *a, int camera,
+                         const ReldispPlane &frame, int64_t exposure) {
+  const int other = 1 - camera;
+  const reldisp::CameraMotion &motion = a->cameras[camera];
+  if (!motion.has_reference() || !a->cameras[other].has_reference() ||
+      frame.width != motion.width() || frame.height != motion.height())
+    return;
+  const int64_t target = a->reference_exposure[other];
+  HeldFrame &held = a->held[camera];
+  const int64_t best =
+      held.present ? held.exposure : a->reference_exposure[camera];
+  if (std::llabs(exposure - target) >= std::llabs(best - target)) return;
+  held.present = false;  // until it is copied
+  held.pixels.resize(static_cast<size_t>(frame.width) * frame.height);
+  for (int y = 0; y < frame.height; y++)
+    std::memcpy(held.pixels.data() + static_cast<size_t>(y) * frame.width,
+                frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
+                frame.width);
+  held.width = frame.width;
+  held.height = frame.height;
+  held.exposure = exposure;
+  held.present = true;
+}
+
+// Before a stereo frame is analysed: a held frame other than the current
+// one becomes its camera's reference.
+void use_held_frames(ReldispAnalyzer *a, const int64_t exposures[2]) {
+  for (int c = 0; c < 2; c++) {
+    HeldFrame &held = a->held[c];
+    if (held.present && held.exposure < exposures[c]) {
+      const ReldispPlane plane{held.pixels.data(), held.width, held.height,
+                               held.width};
+      a->cameras[c].store_reference(plane, false);
+      a->reference_exposure[c] = held.exposure;
+    }
+    held.present = false;
+  }
+}
+
 // exposures: when each frame was exposed (ns), as their timestamps give it.
 ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
                       const ReldispPlane *right, int64_t timestamp,
@@ -326,6 +389,8 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     if (any)
       for (int c = 0; c < 2; c++)
         clear_mask(masks[c], mask_strides[c], width, height);
+    if (any)
+      hold_unpaired_frame(a, left ? 0 : 1, *any, exposures[left ? 0 : 1]);
     return RELDISP_OK;
   }
 
@@ -347,12 +412,14 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
                                   : RELDISP_FRAME_FIRST;
     for (int c = 0; c < 2; c++) {
       a->cameras[c].reset();
+      a->held[c].present = false;
       a->cameras[c].store_reference(*frames[c], borrow);
       a->reference_exposure[c] = exposures[c];
       clear_mask(masks[c], mask_strides[c], width, height);
     }
   } else {
     result->state = RELDISP_FRAME_ANALYSED;
+    use_held_frames(a, exposures);
     const reldisp::MotionSettings settings = motion_settings(a->params);
     for (int c = 0; c < 2; c++)
       a->cameras[c].prefetch_noise_samples(*frames[c]);
@@ -593,6 +660,7 @@ void reldisp_analyzer_reset(ReldispAnalyzer *analyzer) {
   if (!analyzer) return;
   analyzer->cameras[0].reset();
   analyzer->cameras[1].reset();
+  analyzer->held[0].present = analyzer->held[1].present = false;
   analyzer->tracker.reset();
   analyzer->have_time = false;
   analyzer->have_nearest = false;

@@ -72,6 +72,11 @@ constexpr double kMinimumRowOverlap = 0.5;
 constexpr double kDepthExtent = 0.35;
 constexpr double kWidthSlackPixels = 4.0;
 constexpr double kWidthSlack = 0.01;
+// Views exposed apart in time: a walker's sides move at their own speeds
+// (a leg swings forward at twice the body's), so its width changes by up to
+// this fraction per second (a walker 2 m away: 1.4 widths/s at a stride's
+// fastest).
+constexpr double kSkewWidthRate = 2.0;
 
 // The most neighbouring regions of one camera taken together as one object.
 constexpr int kMaxPieces = 3;
@@ -156,7 +161,7 @@ ReldispRegion union_of(const ReldispRegion *regions, int first, int n) {
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
 double pair_gain(const ReldispParams &params, double max_disparity,
                  const ReldispRegion &l, const ReldispRegion &r,
-                 const StereoViews *views) {
+                 const StereoViews *views, double skew) {
   const double ry0 = r.y0 + params.vertical_offset;
   const double ry1 = r.y1 + params.vertical_offset;
   const double lh = l.y1 - l.y0, rh = r.y1 - r.y0;
@@ -177,7 +182,7 @@ double pair_gain(const ReldispParams &params, double max_disparity,
     const double difference = std::fabs(lw - rw);
     const double allowed =
         std::max(kWidthSlackPixels, kDepthExtent * std::fabs(d)) +
-        kWidthSlack * wider;
+        (kWidthSlack + kSkewWidthRate * skew) * wider;
     if (difference > allowed) return 0.0;
     cost += difference / allowed;
   }
@@ -269,7 +274,7 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
 std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
                                        const ReldispRegion *left, int n_left,
                                        const ReldispRegion *right, int n_right,
-                                       const StereoViews *views) {
+                                       const StereoViews *views, double skew) {
   const double max_disparity =
       params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
   // An order-preserving assignment of most gain (quality times the motion
@@ -302,7 +307,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
         for (int b = 1; b <= std::min(j, kMaxPieces); b++) {
           const ReldispRegion l = union_of(left, i - a, a);
           const ReldispRegion r = union_of(right, j - b, b);
-          double g = pair_gain(params, max_disparity, l, r, views);
+          double g = pair_gain(params, max_disparity, l, r, views, skew);
           if (g <= 0.0) continue;
           // Weighed by how much motion the match explains.
           g = std::max(kMinimumQuality, g - kPiecePenalty * (a + b - 2)) *
@@ -420,14 +425,30 @@ double ObjectTracker::follow_edges(EdgeMotion &e,
     e.change = std::fabs(now - e.speed);
     e.speed = 0.5 * (e.speed + now);
     uncertain = std::max(e.change, 0.5 * e.previous_change) * std::fabs(skew);
+    // Each side's speed over the last frame alone: moving an extremity by
+    // it over a skew shorter than the frame interpolates between its last
+    // two positions.  Where the box changed size one side jumped.
+    const double now_sides[2] = {now0, now1};
+    for (int k = 0; k < 2; k++) {
+      e.side_change[k] =
+          std::fabs(now_sides[k] - (e.has_side_speeds ? e.side_speed[k] : 0.0));
+      e.side_speed[k] = now_sides[k];
+    }
+    e.has_side_speeds = same_size;
   } else if (continuous && same_size) {
-    e.speed = 0.5 * ((box.x0 - e.x0) + (box.x1 - e.x1)) / dt;
+    e.side_speed[0] = (box.x0 - e.x0) / dt;
+    e.side_speed[1] = (box.x1 - e.x1) / dt;
+    // A first speed: as uncertain as it is large.
+    for (int k = 0; k < 2; k++) e.side_change[k] = std::fabs(e.side_speed[k]);
+    e.has_side_speeds = true;
+    e.speed = 0.5 * (e.side_speed[0] + e.side_speed[1]);
     e.change = e.previous_change = std::fabs(e.speed);
     e.has_speed = true;
     uncertain = e.change * std::fabs(skew);
   } else {
     // Not followed: its speed is not known at all.
     e.has_speed = false;
+    e.has_side_speeds = false;
     e.change = e.previous_change = 0.0;
     uncertain = std::fabs(skew) > kNegligibleSkew
                     ? std::numeric_limits<double>::infinity()
@@ -436,21 +457,64 @@ double ObjectTracker::follow_edges(EdgeMotion &e,
   e.x0 = box.x0;
   e.x1 = box.x1;
   e.width = width;
+  e.interval = continuous ? dt : 0.0;
   e.time = time;
   e.seen = true;
   return uncertain;
+}
+
+void ObjectTracker::correct_sides(const EdgeMotion &moved,
+                                  const EdgeMotion &other,
+                                  const double (&skews)[2], ReldispObject &o) {
+  double *disparities[2] = {&o.leftmost_disparity, &o.rightmost_disparity};
+  int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
+  for (int k = 0; k < 2; k++) {
+    if (!*valid[k]) continue;
+    const double v = moved.side_speed[k];
+    // The union of a difference keeps, on each side, the frame whose
+    // extremity reaches further out: the reference's where that side
+    // moves inwards (the left side moving right), else the current one's.
+    const bool from_reference = (k == 0) == (v >= 0.0);
+    const double skew = skews[from_reference ? 1 : 0];
+    // How far the correction may be off: a side accelerating by its
+    // change over the interval bends its path by about this much between
+    // the two positions interpolated; and the earlier view saw the same
+    // side move at its own speed, a skew before (a turn between the two
+    // views' instants shows only there).
+    const double dt = moved.interval;
+    double uncertain = std::numeric_limits<double>::infinity();
+    if (dt > 0.0 && other.has_side_speeds)
+      uncertain =
+          std::max(moved.side_change[k] *
+                       std::fabs(skew * (dt - std::fabs(skew))) / (2.0 * dt),
+                   std::fabs(other.side_speed[k] - v) * std::fabs(skew));
+    if (std::fabs(skew) > kNegligibleSkew &&
+        uncertain > kMaximumSkewUncertainty) {
+      *valid[k] = 0;
+      continue;
+    }
+    // Exposed skew later, the side had moved on by v * skew, which reads
+    // as that much less disparity.
+    *disparities[k] += v * skew;
+  }
+}
+
+void ObjectTracker::skews(const ReldispParams &params,
+                          const ExposureTimes &times, double (&out)[2]) const {
+  const double offset = time_offset(params);
+  out[0] = times.current[1] - times.current[0] + offset;
+  out[1] = times.reference[1] - times.reference[0] + offset;
 }
 
 int64_t ObjectTracker::update(const ReldispParams &params, int width,
                               int64_t timestamp, const ExposureTimes &times,
                               ReldispObject *objects, uint32_t n_objects,
                               ReldispAlignment &alignment) {
-  const double offset = time_offset(params);
-  // The right camera's exposure minus the left's, for the current frames
-  // and for the references; by the timestamps alone, and as used.
+  // By the timestamps alone, and as used.
   const double stamped[2] = {times.current[1] - times.current[0],
                              times.reference[1] - times.reference[0]};
-  const double skews[2] = {stamped[0] + offset, stamped[1] + offset};
+  double skews[2];
+  this->skews(params, times, skews);
   const double stamped_mean = 0.5 * (stamped[0] + stamped[1]);
   const double skew = 0.5 * (skews[0] + skews[1]);
   const double largest_skew =
@@ -605,30 +669,33 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
                        continuous, largest_skew);
     const int later = skew >= 0.0 ? 1 : 0;
     const EdgeMotion &moved = t.edges[later];
-    // Where the correction is not known to a pixel (a turn, a track just
-    // begun), the pair is refused rather than guessed.
-    if (o.valid && uncertainties[later] > kMaximumSkewUncertainty) {
+    // Where the mean speed held, it tells the offset too (the estimator's
+    // samples).
+    const bool steady = uncertainties[later] <= kMaximumSkewUncertainty;
+    const EdgeMotion &left = t.edges[0];
+    if (o.valid && steady && moved.has_speed && left.has_speed &&
+        std::max(left.change, left.previous_change) * kEstimatorSkewScale <
+            kMaximumSkewUncertainty)
+      time_offset_.add(t.id, left.speed, o.raw_disparity, stamped_mean);
+    if (o.valid && moved.has_side_speeds &&
+        (skews[0] != 0.0 || skews[1] != 0.0)) {
+      correct_sides(moved, t.edges[1 - later], skews, o);
+    } else if (o.valid && (!steady || !moved.has_speed) &&
+               largest_skew > kNegligibleSkew) {
+      // Where the correction is not known to a pixel (a turn, a track
+      // just begun, a box that changed size), the pair is refused rather
+      // than guessed.
       o.valid = o.leftmost_valid = o.rightmost_valid = 0;
-      o.disparity = o.raw_disparity = 0.0;
-    }
-    if (o.valid && moved.has_speed) {
-      // A steady speed tells the offset too (the estimator's samples).
-      const EdgeMotion &left = t.edges[0];
-      if (left.has_speed &&
-          std::max(left.change, left.previous_change) * kEstimatorSkewScale <
-              kMaximumSkewUncertainty)
-        time_offset_.add(t.id, left.speed, o.raw_disparity, stamped_mean);
-      // The right frames exposed skew later: the object had moved on by
-      // speed * skew there, which reads as that much less disparity.  The
-      // leading extremity comes from the current frames, the trailing one
-      // from the references.
+    } else if (o.valid && moved.has_speed &&
+               (skews[0] != 0.0 || skews[1] != 0.0)) {
+      // A box that changed size: both sides by the mean speed, the
+      // leading extremity from the current frames, the trailing one from
+      // the references.
       const double v = moved.speed;
-      if (skews[0] != 0.0 || skews[1] != 0.0) {
-        o.leftmost_disparity += v * (v >= 0.0 ? skews[1] : skews[0]);
-        o.rightmost_disparity += v * (v >= 0.0 ? skews[0] : skews[1]);
-        measure_pairs(params, width, o);
-      }
+      o.leftmost_disparity += v * (v >= 0.0 ? skews[1] : skews[0]);
+      o.rightmost_disparity += v * (v >= 0.0 ? skews[0] : skews[1]);
     }
+    measure_pairs(params, width, o);
     if (o.valid) {
       if (t.has_disparity) {
         // An outlier (one extremity off for a frame) moves the track's

@@ -49,10 +49,13 @@ struct RegionMatch {
 // same left-to-right order in both views.  With views (may be null), a pair
 // whose pictures disagree where it says they show the same thing is
 // refused, and better agreement ranks a pair higher.
+// skew: how far apart in time (s) the two views' frames were exposed, at
+// most; a mover's sides move at their own speeds, so its width then
+// differs between the views.
 std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
                                        const ReldispRegion *left, int n_left,
                                        const ReldispRegion *right, int n_right,
-                                       const StereoViews *views);
+                                       const StereoViews *views, double skew);
 
 // When each camera's two differenced frames were exposed, by their
 // timestamps (s): the extremities of a moving object come from both, the
@@ -71,6 +74,11 @@ class ObjectTracker {
   // the timestamps' skew), smooths its disparity when smoothing is on (and
   // the distances from it), then updates the alignment estimates.  Returns
   // the skew used between the current frames, ns.
+  // The right camera's exposure minus the left's (s) that the pairs are
+  // corrected for: the timestamps' skew plus the time offset, between the
+  // current frames [0] and between the references [1].
+  void skews(const ReldispParams &params, const ExposureTimes &times,
+             double (&out)[2]) const;
   int64_t update(const ReldispParams &params, int width, int64_t timestamp,
                  const ExposureTimes &times, ReldispObject *objects,
                  uint32_t n_objects, ReldispAlignment &alignment);
@@ -85,6 +93,13 @@ class ObjectTracker {
     double speed;            // px/s
     double change;           // |change| of speed at the last frame, px/s
     double previous_change;  // the same a frame before
+    // Each extremity's own speed over the last frame (x0, x1; px/s), and
+    // its |change| from the frame before: a mover's two sides move at
+    // their own speeds (a leg swinging forward, an arm back).
+    double side_speed[2];
+    double side_change[2];
+    double interval;  // s: the last frame's
+    bool has_side_speeds;
     bool has_speed;
     bool seen;
   };
@@ -107,6 +122,12 @@ class ObjectTracker {
   // correction by e.speed over skew may be off.
   static double follow_edges(EdgeMotion &e, const ReldispCameraMotion &box,
                              double time, bool continuous, double skew);
+  // Brings the later view's extremities of o to the earlier view's
+  // instants, each by its own side's speed (moved: the later view's edges,
+  // other: the earlier view's); a side whose correction may be off by
+  // more than a pixel is refused.  The caller measures the pairs again.
+  static void correct_sides(const EdgeMotion &moved, const EdgeMotion &other,
+                            const double (&skews)[2], ReldispObject &o);
   // The offset to add to the timestamps' skew: the estimate once it is
   // known and significant (when params ask for it), else the parameter.
   double time_offset(const ReldispParams &params) const;

@@ -28,6 +28,7 @@ check_suites = {
   'reldisp-pipelines' : ['elements/reldisp-pipelines.c', [
     'test_live_pipeline_runs_clean', 'test_slower_display_analyses_every_pair',
     'test_alpha_input_any_output', 'test_free_running_cameras',
+    'test_cameras_at_different_rates',
     'test_only_the_plugins_the_tests_use',
   ]],
   'reldisp-properties' : ['elements/reldisp-properties.c', [

@@ -20,6 +20,7 @@ core_suites = {
   ]],
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
+    'unpaired-frame-offered-again',
   ]],
   'webcam' : ['test-webcam.cpp', 300, [
     'barrel-lens', 'lens-needs-hfov', 'blocky-noise', 'agreement-bounds',

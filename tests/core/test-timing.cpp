@@ -137,9 +137,14 @@ void test_skew_from_timestamps() {
     g_snprintf(what, sizeof(what), "skew %.1f ms", skew * 1e3);
     report(what, e);
     g_assert_cmpfloat(e.median, <=, 0.5);
-    g_assert_cmpint(e.valid * 4, >=, e.outputs * 3);
-    // No gross errors from the correction itself (a figure at a turn).
+    // Each extremity is moved by its own side's speed, so a walker's
+    // swinging limbs do not make its widths disagree: only the frames at
+    // its turns, where the correction is not known, are refused.
+    g_assert_cmpint(e.valid * 10, >=, e.outputs * 9);
+    // No gross errors from the correction itself (a figure at a turn),
+    // and few pairs off by a pixel.
     g_assert_cmpint(e.off_5px, ==, 0);
+    g_assert_cmpint(e.off_1px * 20, <=, e.valid);
   }
 }
 
@@ -177,13 +182,79 @@ void test_different_rates() {
     char what[64];
     g_snprintf(what, sizeof(what), "right camera at %.2f fps", fps);
     report(what, e);
-    g_assert_cmpfloat(e.median, <=, 0.5);
-    // The slower camera's frames are differenced over its own period, the
-    // faster one's over one or two of its own: the regions' widths then
-    // differ, and a few pairs are refused as not the same shape.
-    g_assert_cmpint(e.valid * 10, >=, e.fresh * 8);
+    // The faster camera's frames are differenced against its frame nearest
+    // the slower one's reference, so both differences span about one
+    // interval: as accurate as equal rates, and only the turns refused.
+    g_assert_cmpfloat(e.median, <=, 0.15);
+    g_assert_cmpint(e.valid * 20, >=, e.fresh * 19);
     g_assert_cmpint(e.off_5px, ==, 0);
+    g_assert_cmpint(e.off_1px * 50, <=, e.valid);
   }
+}
+
+// An aggregator offers a frame it could not pair again with the other
+// camera's next one: analysed as the current frame, it gives what the
+// plain sequence gives.
+void test_unpaired_frame_offered_again() {
+  ReldispSceneParams sp;
+  reldisp_scene_params_init_defaults(&sp);
+  sp.scenario = RELDISP_SCENARIO_SIDEWAYS;
+  ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
+  ReldispAnalyzer *offered = reldisp_analyzer_new(nullptr, nullptr);
+  ReldispAnalyzer *plain = reldisp_analyzer_new(nullptr, nullptr);
+  g_assert_nonnull(scene);
+  std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+  const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
+  const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
+  // The right camera exposes 25 ms after the left: the left frame alone is
+  // nearer the right camera's reference than the left's own reference is,
+  // so it is held, and must not then become its own reference.
+  constexpr double kSkew = 0.025;
+  auto render = [&](double t) {
+    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, kWidth,
+                                         kHeight, l.data(), kWidth, nullptr, 0),
+                    ==, RELDISP_OK);
+    g_assert_cmpint(
+        reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t + kSkew, kWidth,
+                             kHeight, r.data(), kWidth, nullptr, 0),
+        ==, RELDISP_OK);
+  };
+  auto process = [](ReldispAnalyzer *a, const ReldispPlane *left,
+                    const ReldispPlane *right, double t,
+                    ReldispResult *result) {
+    const int64_t ns = std::llround(t * 1e9);
+    const ReldispCameraFrame lf{left, ns, nullptr, 0};
+    const ReldispCameraFrame rf{right, std::llround((t + kSkew) * 1e9), nullptr,
+                                0};
+    g_assert_cmpint(reldisp_analyzer_process_cameras(a, &lf, &rf, ns, result),
+                    ==, RELDISP_OK);
+  };
+  ReldispResult a, b;
+  for (int i = 0; i < 12; i++) {
+    const double t = 1.0 + i / kLeftFps;
+    render(t);
+    if (i % 3 == 2) {
+      // The left frame comes first, alone; the right one a little later,
+      // when the same left frame is offered again.
+      process(offered, &pl, nullptr, t, &a);
+      g_assert_cmpint(a.state, ==, RELDISP_FRAME_STALE);
+    }
+    process(offered, &pl, &pr, t, &a);
+    process(plain, &pl, &pr, t, &b);
+    g_assert_cmpint(a.state, ==, b.state);
+    g_assert_cmpint(a.n_objects, ==, b.n_objects);
+    for (uint32_t k = 0; k < a.n_objects; k++) {
+      g_assert_cmpint(a.objects[k].valid, ==, b.objects[k].valid);
+      g_assert_cmpfloat(a.objects[k].raw_disparity, ==,
+                        b.objects[k].raw_disparity);
+    }
+  }
+  // The walker was measured, not merely nothing in both.
+  g_assert_cmpint(b.n_objects, >=, 1);
+  g_assert_true(b.objects[0].valid);
+  reldisp_analyzer_free(offered);
+  reldisp_analyzer_free(plain);
+  reldisp_scene_free(scene);
 }
 
 }  // namespace
@@ -193,5 +264,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/timing/skew-from-timestamps", test_skew_from_timestamps);
   g_test_add_func("/timing/skew-estimated", test_skew_estimated);
   g_test_add_func("/timing/different-rates", test_different_rates);
+  g_test_add_func("/timing/unpaired-frame-offered-again",
+                  test_unpaired_frame_offered_again);
   return g_test_run();
 }

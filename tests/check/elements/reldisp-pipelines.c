@@ -231,7 +231,8 @@ GST_START_TEST (test_free_running_cameras)
 
   k.errors = g_array_new (FALSE, FALSE, sizeof (gdouble));
   run_pipeline_to_eos (pipeline, measure_skewed, NULL, &k);
-  fail_unless (k.valid * 4 >= k.analysed * 3, "%u of %u valid", k.valid,
+  /* Only the walker's turns are refused. */
+  fail_unless (k.valid * 10 >= k.analysed * 9, "%u of %u valid", k.valid,
       k.analysed);
   fail_unless (k.errors->len > 0);
   g_array_sort (k.errors, compare_doubles);
@@ -240,6 +241,35 @@ GST_START_TEST (test_free_running_cameras)
   fail_unless_equals_int (k.off_5px, 0);
   fail_unless (llabs (k.skew - 16666667) <= 1000, "camera-skew %"
       G_GINT64_FORMAT, k.skew);
+  g_array_free (k.errors, TRUE);
+  gst_object_unref (pipeline);
+}
+
+GST_END_TEST;
+
+/* A 30 fps camera beside a 25 fps one: the aggregator pairs each of the
+ * slower camera's frames with the faster one's current frame, and every
+ * such pair is measured as well as with equal rates. */
+GST_START_TEST (test_cameras_at_different_rates)
+{
+  GstElement *pipeline = launch ("reldisptestsrc view=left scenario=sideways "
+      "num-buffers=240 ! video/x-raw,width=320,height=240,framerate=30/1 ! "
+      "r.sink_left "
+      "reldisptestsrc view=right scenario=sideways num-buffers=200 ! "
+      "video/x-raw,width=320,height=240,framerate=25/1 ! r.sink_right "
+      "reldisp name=r ! fakesink");
+  Skewed k = { 0 };
+  gdouble median;
+
+  k.errors = g_array_new (FALSE, FALSE, sizeof (gdouble));
+  run_pipeline_to_eos (pipeline, measure_skewed, NULL, &k);
+  fail_unless (k.analysed >= 180, "only %u pairs analysed", k.analysed);
+  fail_unless (k.valid * 10 >= k.analysed * 9, "%u of %u valid", k.valid,
+      k.analysed);
+  g_array_sort (k.errors, compare_doubles);
+  median = g_array_index (k.errors, gdouble, k.errors->len / 2);
+  fail_unless (median <= 0.25, "median error %f px", median);
+  fail_unless_equals_int (k.off_5px, 0);
   g_array_free (k.errors, TRUE);
   gst_object_unref (pipeline);
 }
@@ -290,6 +320,7 @@ reldisp_pipelines_suite (void)
   tcase_add_test (tc, test_slower_display_analyses_every_pair);
   tcase_add_test (tc, test_alpha_input_any_output);
   tcase_add_test (tc, test_free_running_cameras);
+  tcase_add_test (tc, test_cameras_at_different_rates);
   tcase_add_test (tc, test_only_the_plugins_the_tests_use);
   return s;
 }
