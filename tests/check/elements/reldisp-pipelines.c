@@ -216,33 +216,43 @@ compare_doubles (gconstpointer a, gconstpointer b)
   return x < y ? -1 : x > y;
 }
 
+/* Runs a sideways walker's pipeline to EOS: at least 90 % of the pairs
+ * analysed are valid (only the walker's turns are refused), their median
+ * error is at most max_median px and none is off by 5 px. */
+static void
+check_sideways_walker (const gchar * description, gdouble max_median,
+    Skewed * k)
+{
+  GstElement *pipeline = launch (description);
+  gdouble median;
+
+  k->errors = g_array_new (FALSE, FALSE, sizeof (gdouble));
+  run_pipeline_to_eos (pipeline, measure_skewed, NULL, k);
+  fail_unless (k->valid * 10 >= k->analysed * 9, "%u of %u valid", k->valid,
+      k->analysed);
+  fail_unless (k->errors->len > 0);
+  g_array_sort (k->errors, compare_doubles);
+  median = g_array_index (k->errors, gdouble, k->errors->len / 2);
+  fail_unless (median <= max_median, "median error %f px", median);
+  fail_unless_equals_int (k->off_5px, 0);
+  g_array_free (k->errors, TRUE);
+  gst_object_unref (pipeline);
+}
+
 /* Free-running cameras: the right one exposes 16.7 ms after the left, and
  * its buffers say so (as v4l2src's do).  A walker crossing at 2 m would
  * read about 1.8 px too near or too far without the compensation. */
 GST_START_TEST (test_free_running_cameras)
 {
-  GstElement *pipeline = launch ("reldisptestsrc view=left scenario=sideways "
+  Skewed k = { 0 };
+
+  check_sideways_walker ("reldisptestsrc view=left scenario=sideways "
       "num-buffers=240 ! video/x-raw,width=320,height=240 ! r.sink_left "
       "reldisptestsrc view=right scenario=sideways time-offset=16666667 "
       "num-buffers=240 ! video/x-raw,width=320,height=240 ! r.sink_right "
-      "reldisp name=r ! fakesink");
-  Skewed k = { 0 };
-  gdouble median;
-
-  k.errors = g_array_new (FALSE, FALSE, sizeof (gdouble));
-  run_pipeline_to_eos (pipeline, measure_skewed, NULL, &k);
-  /* Only the walker's turns are refused. */
-  fail_unless (k.valid * 10 >= k.analysed * 9, "%u of %u valid", k.valid,
-      k.analysed);
-  fail_unless (k.errors->len > 0);
-  g_array_sort (k.errors, compare_doubles);
-  median = g_array_index (k.errors, gdouble, k.errors->len / 2);
-  fail_unless (median <= 0.5, "median error %f px", median);
-  fail_unless_equals_int (k.off_5px, 0);
+      "reldisp name=r ! fakesink", 0.5, &k);
   fail_unless (llabs (k.skew - 16666667) <= 1000, "camera-skew %"
       G_GINT64_FORMAT, k.skew);
-  g_array_free (k.errors, TRUE);
-  gst_object_unref (pipeline);
 }
 
 GST_END_TEST;
@@ -252,26 +262,15 @@ GST_END_TEST;
  * such pair is measured as well as with equal rates. */
 GST_START_TEST (test_cameras_at_different_rates)
 {
-  GstElement *pipeline = launch ("reldisptestsrc view=left scenario=sideways "
+  Skewed k = { 0 };
+
+  check_sideways_walker ("reldisptestsrc view=left scenario=sideways "
       "num-buffers=240 ! video/x-raw,width=320,height=240,framerate=30/1 ! "
       "r.sink_left "
       "reldisptestsrc view=right scenario=sideways num-buffers=200 ! "
       "video/x-raw,width=320,height=240,framerate=25/1 ! r.sink_right "
-      "reldisp name=r ! fakesink");
-  Skewed k = { 0 };
-  gdouble median;
-
-  k.errors = g_array_new (FALSE, FALSE, sizeof (gdouble));
-  run_pipeline_to_eos (pipeline, measure_skewed, NULL, &k);
+      "reldisp name=r ! fakesink", 0.25, &k);
   fail_unless (k.analysed >= 180, "only %u pairs analysed", k.analysed);
-  fail_unless (k.valid * 10 >= k.analysed * 9, "%u of %u valid", k.valid,
-      k.analysed);
-  g_array_sort (k.errors, compare_doubles);
-  median = g_array_index (k.errors, gdouble, k.errors->len / 2);
-  fail_unless (median <= 0.25, "median error %f px", median);
-  fail_unless_equals_int (k.off_5px, 0);
-  g_array_free (k.errors, TRUE);
-  gst_object_unref (pipeline);
 }
 
 GST_END_TEST;
