@@ -75,6 +75,8 @@ case "$cmd" in
   test)
     ensure_packages
     configure_and_build
+    # Real camera clips for the footage tests, from Debian's archive.
+    tests/fetch-footage.sh "$build/footage" || true
     status=0
     meson test -C "$build" --print-errorlogs --num-processes "$(nproc)" || status=$?
     summarise_tests

@@ -68,6 +68,9 @@ constexpr double kPi = 3.14159265358979323846;
 // one frame, and still the object where it stands now.
 constexpr size_t kCalibrationFrames = 15;
 
+// Cameras closer in time than this (s) saw one instant.
+constexpr double kTogetherSkew = 1e-3;
+
 // Cameras further apart in time than this are not one stereo pair.
 constexpr int64_t kMaxTimeOffsetNs = 1000000000;
 
@@ -209,6 +212,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
   const ReldispParams &p = a->params;
   int pieces_left[RELDISP_MAX_OBJECTS] = {0};
   int pieces_right[RELDISP_MAX_OBJECTS] = {0};
+  double evidence[RELDISP_MAX_OBJECTS] = {0.0};
   for (int c = 0; c < 2; c++) {
     const std::vector<ReldispRegion> &regions = a->regions[c];
     result->n_regions[c] = static_cast<uint32_t>(regions.size());
@@ -221,8 +225,10 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
     const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
     const ReldispCameraMotion &r = result->cameras[RELDISP_CAMERA_RIGHT];
     if (l.motion && r.motion) {
-      ReldispObject &o = result->objects[n++];
+      ReldispObject &o = result->objects[n];
       fill_object(p, width, l, r, o);
+      // Nothing was matched or compared: the pairs' agreement alone.
+      evidence[n++] = reldisp::confirm_extremity_pairs(p, width, nullptr, o);
       o.left_region = o.right_region = 0;
       for (int c = 0; c < 2; c++)
         for (uint32_t i = 0; i < result->n_regions[c]; i++)
@@ -236,11 +242,18 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
         p, width, result->regions[0], static_cast<int>(result->n_regions[0]),
         result->regions[1], static_cast<int>(result->n_regions[1]), views,
         skew);
+    // Views exposed apart in time disagree at the extremities by the
+    // movers' own motion until the tracker brings them to one instant:
+    // their extremity pairs are not held against each other.
+    const reldisp::StereoViews *together =
+        skew <= kTogetherSkew ? views : nullptr;
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
       ReldispObject &o = result->objects[n++];
       fill_object(p, width, region_motion(result->cameras[0], m.left),
                   region_motion(result->cameras[1], m.right), o);
+      evidence[n - 1] =
+          m.quality * reldisp::confirm_extremity_pairs(p, width, together, o);
       o.left_region = m.left_first;
       o.right_region = m.right_first;
       pieces_left[n - 1] = m.left_count;
@@ -249,6 +262,10 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
   }
   result->skew_ns = a->tracker.update(p, width, timestamp, times,
                                       result->objects, n, result->alignment);
+  // The pairs are final once the timing correction has refused its own.
+  for (uint32_t k = 0; k < n; k++)
+    result->objects[k].confidence =
+        reldisp::confidence_of(result->objects[k], evidence[k]);
   // Nearest valid first; the pieces follow their objects.
   int order[RELDISP_MAX_OBJECTS];
   for (uint32_t k = 0; k < n; k++) order[k] = static_cast<int>(k);
@@ -449,7 +466,10 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     }
     // The pictures say whether a pair shows one thing; with a lens model the
     // boxes are no longer picture coordinates.
-    const reldisp::StereoViews views{*frames[0], *frames[1]};
+    const reldisp::StereoViews views{
+        *frames[0],
+        *frames[1],
+        {a->cameras[0].last_pair(), a->cameras[1].last_pair()}};
     find_objects(a, width, timestamp, times, lens.distorts() ? nullptr : &views,
                  result);
   }

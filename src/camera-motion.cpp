@@ -202,6 +202,7 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   const int w = width_;
   const int h = height_;
   const FramePair pair = pair_with(frame);
+  last_pair_ = pair;
   const double threshold = noise.threshold;
   // The filtered difference is in 1/256 grey levels; a pixel's own
   // difference (whole grey levels) passes when it is above the threshold.

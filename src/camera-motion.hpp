@@ -77,6 +77,11 @@ class CameraMotion {
   // std::bad_alloc.
   void own_reference();
 
+  // The frame and reference of the last analyse(): what its motion was
+  // made of.  Valid until the analyzer's call returns (the reference is
+  // the caller's previous frame, or the camera's own copy of it).
+  const FramePair &last_pair() const { return last_pair_; }
+
   // Asks for the rows the noise estimate of analyse(frame) reads, so that
   // they load while other work goes on.
   void prefetch_noise_samples(const ReldispPlane &frame) const;
@@ -109,6 +114,7 @@ class CameraMotion {
   std::vector<uint8_t> reference_;
   std::vector<uint8_t> next_reference_;
 
+  FramePair last_pair_{};
   MotionFilter filter_;
   BlockGrid grid_;
   RegionProfiler profiler_;

@@ -72,6 +72,9 @@ constexpr double kMinimumRowOverlap = 0.5;
 constexpr double kDepthExtent = 0.35;
 constexpr double kWidthSlackPixels = 4.0;
 constexpr double kWidthSlack = 0.01;
+// The most one view's width may differ from the other's, as a fraction of
+// the wider one (with kWidthSlackPixels).
+constexpr double kLargestWidthChange = 0.5;
 // Views exposed apart in time: a walker's sides move at their own speeds
 // (a leg swings forward at twice the body's), so its width changes by up to
 // this fraction per second (a walker 2 m away: 1.4 widths/s at a stride's
@@ -91,6 +94,26 @@ constexpr double kMinimumQuality = 0.02;
 // disparity are not one thing (a textured figure against its own image
 // correlates well above it, even through compression and a softer lens).
 constexpr double kMinimumAgreement = 0.3;
+
+// An extremity pair whose two frame differences correlate less than this
+// at its disparity, or best more than this many px from it, is not one
+// edge seen twice.
+constexpr double kMinimumExtremityAgreement = 0.5;
+constexpr int kExtremityShiftSlack = 1;
+// An object's two extremity pairs agree within this many px or this
+// fraction of their disparity (a walker's hands and shoulders stay within
+// 8 %); beyond, one of them is another thing's.
+constexpr double kPairsAgreePixels = 2.0;
+constexpr double kPairsSamePixels = 1.0;
+// What a pair's evidence is taken to be where the pictures could not be
+// compared (too flat, too near a border), and the share of the confidence
+// an object keeps with one valid pair of its two.
+constexpr double kUnknownEvidence = 0.5;
+// ... and of a pair the pictures do not confirm that stands all the same
+// (its partner is no better).
+constexpr double kDoubtedEvidence = 0.2;
+constexpr double kOnePairConfidence = 0.7;
+constexpr double kPairsAgreeFraction = 0.12;
 
 // Two objects are at the same depth when their disparities agree within
 // this many px or this fraction.
@@ -180,9 +203,12 @@ double pair_gain(const ReldispParams &params, double max_disparity,
     const double lw = l.x1 - l.x0, rw = r.x1 - r.x0;
     const double wider = std::max(1.0, std::max(lw, rw));
     const double difference = std::fabs(lw - rw);
+    // Never more than a fraction of the object's own width: a speck 20 px
+    // wide is not 20 px deeper on one side.
     const double allowed =
-        std::max(kWidthSlackPixels, kDepthExtent * std::fabs(d)) +
-        (kWidthSlack + kSkewWidthRate * skew) * wider;
+        std::min(std::max(kWidthSlackPixels, kDepthExtent * std::fabs(d)) +
+                     (kWidthSlack + kSkewWidthRate * skew) * wider,
+                 kWidthSlackPixels + kLargestWidthChange * wider);
     if (difference > allowed) return 0.0;
     cost += difference / allowed;
   }
@@ -264,6 +290,7 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
     m.right_count = b.right_first + b.right_count - a.right_first;
     m.left = union_of(left, m.left_first, m.left_count);
     m.right = union_of(right, m.right_first, m.right_count);
+    m.quality = std::min(a.quality, b.quality);
     matches[k] = m;
     matches.erase(matches.begin() + static_cast<ptrdiff_t>(k) + 1);
   }
@@ -289,6 +316,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
     int a, b;  // pieces taken from left and right; 0 = a region skipped
   };
   std::vector<Step> step(best.size(), {0, 0});
+  std::vector<double> step_quality(best.size(), 0.0);
   for (int i = 0; i <= n_left; i++)
     for (int j = 0; j <= n_right; j++) {
       if (i == 0 && j == 0) continue;
@@ -307,16 +335,19 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
         for (int b = 1; b <= std::min(j, kMaxPieces); b++) {
           const ReldispRegion l = union_of(left, i - a, a);
           const ReldispRegion r = union_of(right, j - b, b);
-          double g = pair_gain(params, max_disparity, l, r, views, skew);
-          if (g <= 0.0) continue;
+          const double quality =
+              pair_gain(params, max_disparity, l, r, views, skew);
+          if (quality <= 0.0) continue;
           // Weighed by how much motion the match explains.
-          g = std::max(kMinimumQuality, g - kPiecePenalty * (a + b - 2)) *
+          const double g =
+              std::max(kMinimumQuality, quality - kPiecePenalty * (a + b - 2)) *
               (static_cast<double>(l.moving_pixels) + r.moving_pixels);
           const double total =
               best[static_cast<size_t>(i - a) * stride + j - b] + g;
           if (total > here) {
             here = total;
             how = {a, b};
+            step_quality[static_cast<size_t>(i) * stride + j] = quality;
           }
         }
     }
@@ -331,6 +362,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
       m.right_count = how.b;
       m.left = union_of(left, m.left_first, m.left_count);
       m.right = union_of(right, m.right_first, m.right_count);
+      m.quality = step_quality[static_cast<size_t>(i) * stride + j];
       matches.push_back(m);
     }
     i -= how.a > 0 ? how.a : 0;
@@ -399,6 +431,74 @@ void measure_pairs(const ReldispParams &params, int width, ReldispObject &o) {
   o.disparity = o.raw_disparity = pairs ? sum / pairs : 0.0;
   o.has_distance = reldisp_distance_from_disparity(
       &params, width, o.disparity, &o.relative_distance, &o.distance);
+}
+
+double confirm_extremity_pairs(const ReldispParams &params, int width,
+                               const StereoViews *views, ReldispObject &o) {
+  const ReldispCameraMotion &l = o.left, &r = o.right;
+  int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
+  const double disparity[2] = {o.leftmost_disparity, o.rightmost_disparity};
+  const bool both = o.leftmost_valid && o.rightmost_valid;
+  const double apart = std::fabs(disparity[0] - disparity[1]);
+  // Two pairs that agree to a pixel confirm each other.
+  if (both && apart <= kPairsSamePixels) return 1.0;
+  // Within what one mover's depth and its edges' thresholding give, they
+  // stand unless the pictures refute one and confirm the other.
+  const bool far_apart =
+      apart > std::max(kPairsAgreePixels,
+                       kPairsAgreeFraction * std::max(std::fabs(disparity[0]),
+                                                      std::fabs(disparity[1])));
+  const bool rows_placed = (!l.top_at_border && !r.top_at_border) ||
+                           (!l.bottom_at_border && !r.bottom_at_border);
+  const double dy = rows_placed ? o.vertical_offset : params.vertical_offset;
+  const double left_x[2] = {l.x0, l.x1}, right_x[2] = {r.x0, r.x1};
+  // Each pair left alone, or the two that disagree: the pictures at each
+  // extremity say which is one edge seen twice.
+  bool agrees[2] = {false, false}, refuted[2] = {false, false};
+  double evidence[2] = {kUnknownEvidence, kUnknownEvidence};
+  for (int k = 0; k < 2 && views; k++) {
+    if (!*valid[k]) continue;
+    const Agreement a =
+        extremity_agreement(*views, k, left_x[k], right_x[k], l.y0, l.y1, dy);
+    if (!std::isfinite(a.correlation)) continue;
+    agrees[k] = a.correlation >= kMinimumExtremityAgreement &&
+                std::abs(a.shift) <= kExtremityShiftSlack;
+    refuted[k] = !agrees[k];
+    evidence[k] = agrees[k] ? a.correlation : kDoubtedEvidence;
+  }
+  if (views && both && far_apart) {
+    // Pairs too far apart for one mover (or seen apart in time): those the
+    // pictures confirm; with neither confirmed, neither (ambiguous, not
+    // guessed).
+    o.leftmost_valid = agrees[0];
+    o.rightmost_valid = agrees[1];
+  } else if (both) {
+    for (int k = 0; k < 2; k++)
+      if (refuted[k] && agrees[1 - k]) *valid[k] = 0;
+  } else {
+    // One pair alone, the other side cut by a border: where the cut is at
+    // an outer edge (the left view's left, the right view's right, beyond
+    // which the other camera does not see) the pair stands only where the
+    // pictures confirm it; the other camera may not see that thing at all.
+    const bool cut_outside = l.left_at_border || r.right_at_border;
+    for (int k = 0; k < 2; k++)
+      if (refuted[k] || (views && cut_outside && !agrees[k])) *valid[k] = 0;
+  }
+  measure_pairs(params, width, o);
+  double sum = 0.0;
+  int kept = 0;
+  for (int k = 0; k < 2; k++)
+    if (*valid[k]) {
+      sum += evidence[k];
+      kept++;
+    }
+  return kept ? sum / kept : 0.0;
+}
+
+double confidence_of(const ReldispObject &o, double evidence) {
+  if (!o.valid) return 0.0;
+  const bool both = o.leftmost_valid && o.rightmost_valid;
+  return std::clamp(evidence, 0.0, 1.0) * (both ? 1.0 : kOnePairConfidence);
 }
 
 double ObjectTracker::follow_edges(EdgeMotion &e,

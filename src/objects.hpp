@@ -37,12 +37,24 @@ class OneEuroFilter {
 // when there is one), and the distances of it.
 void measure_pairs(const ReldispParams &params, int width, ReldispObject &o);
 
+// Checks o's valid extremity pairs against each other and, with views
+// (may be null: nothing refused), against the pictures at each extremity;
+// refuses a pair the pictures refute where the pairs disagree, measures
+// the pairs again, and returns how well the pairs are borne out, 0..1.
+double confirm_extremity_pairs(const ReldispParams &params, int width,
+                               const StereoViews *views, ReldispObject &o);
+
+// o's confidence once its pairs are final: evidence (match quality times
+// what confirm_extremity_pairs returned) for the valid pairs it has.
+double confidence_of(const ReldispObject &o, double evidence);
+
 // Neighbouring regions of each camera that are the same object, and their
 // unions.
 struct RegionMatch {
   int left_first, left_count;
   int right_first, right_count;
   ReldispRegion left, right;
+  double quality;  // 0..1: rows, widths and pictures agree
 };
 
 // The objects among the regions (each camera's sorted left to right), in the

@@ -28,6 +28,13 @@ constexpr int kMinimumSamples = 24;
 // the box is too flat for a correlation to mean anything.
 constexpr double kMinimumTexture = 4.0;
 
+// The band compared at an extremity: px into the mover and out of it, and
+// the least of it that says anything.
+constexpr int kExtremityInside = 12;
+constexpr int kExtremityOutside = 4;
+constexpr int kExtremityMinimumColumns = 8;
+constexpr int kExtremityMinimumRows = 4;
+
 // What is compared: the horizontal gradient (a central difference), not the
 // level, so that smooth shading (a wall's slow gradients) does not
 // correlate at any shift.
@@ -109,6 +116,77 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
     if (t != 0)
       best.correlation =
           std::max(best.correlation, correlation_at(best.shift, t));
+  return best;
+}
+
+Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
+                              double right_x, double y0, double y1,
+                              double vertical_offset) {
+  const FramePair &a = views.motion[0], &b = views.motion[1];
+  const Agreement none{std::numeric_limits<double>::quiet_NaN(), 0};
+  const int shift_x = static_cast<int>(std::lround(left_x - right_x));
+  const int shift_y = static_cast<int>(std::lround(vertical_offset));
+  // The band: kExtremityInside px into the mover, kExtremityOutside out.
+  const int edge = static_cast<int>(std::lround(left_x));
+  int x0 = side == 0 ? edge - kExtremityOutside : edge - kExtremityInside;
+  int x1 = side == 0 ? edge + kExtremityInside : edge + kExtremityOutside;
+  // Inside both pictures at every searched shift, with the gradient's
+  // neighbours.
+  x0 = std::max({x0, 1, shift_x + kExtremitySearch + 1});
+  x1 = std::min({x1, a.width - 1, b.width + shift_x - kExtremitySearch - 1});
+  const int r0 = std::max({static_cast<int>(std::ceil(y0)), 0, shift_y});
+  const int r1 = std::min(
+      {static_cast<int>(std::floor(y1)), a.height, b.height + shift_y});
+  const int nx = x1 - x0, ny = std::min(kGrid, r1 - r0);
+  if (nx < kExtremityMinimumColumns || ny < kExtremityMinimumRows) return none;
+  int ys[kGrid];
+  for (int k = 0; k < ny; k++)
+    ys[k] = r0 + static_cast<int>((k + 0.5) * (r1 - r0) / ny);
+  const double n = nx * ny;
+  // The extremity is the current frame's where the mover reaches out
+  // there, the reference's where it left from there: in that frame the
+  // band shows the mover itself, at the mover's disparity, whatever the
+  // background behind it.  Both are tried.
+  Agreement best = none;
+  for (int reference = 0; reference < 2; reference++) {
+    auto row_of = [reference](const FramePair &f, int y) {
+      return reference ? f.ref_row(y) : f.cur_row(y);
+    };
+    int va[kGrid * (kExtremityInside + kExtremityOutside)];
+    int64_t sa = 0, saa = 0;
+    for (int j = 0; j < ny; j++) {
+      const uint8_t *row = row_of(a, ys[j]);
+      for (int i = 0; i < nx; i++) {
+        const int v = detail(row, x0 + i);
+        va[j * nx + i] = v;
+        sa += v;
+        saa += v * v;
+      }
+    }
+    const double mean_a = sa / n;
+    const double var_a = saa / n - mean_a * mean_a;
+    if (var_a < kMinimumTexture * kMinimumTexture) continue;
+    for (int t = -kExtremitySearch; t <= kExtremitySearch; t++) {
+      int64_t sb = 0, sbb = 0, sab = 0;
+      for (int j = 0; j < ny; j++) {
+        const uint8_t *row = row_of(b, ys[j] - shift_y);
+        for (int i = 0; i < nx; i++) {
+          const int vb = detail(row, x0 + i - shift_x + t);
+          sb += vb;
+          sbb += vb * vb;
+          sab += va[j * nx + i] * vb;
+        }
+      }
+      const double mean_b = sb / n;
+      const double var_b = sbb / n - mean_b * mean_b;
+      const double c =
+          var_b > 0.0 ? (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b)
+                      : -1.0;
+      if (!std::isfinite(best.correlation) || c > best.correlation ||
+          (c == best.correlation && std::abs(t) < std::abs(best.shift)))
+        best = {c, t};
+    }
+  }
   return best;
 }
 

@@ -8,13 +8,16 @@
 
 #include <cmath>
 
+#include "frame-pair.hpp"
 #include "reldisp-core.h"
 
 namespace reldisp {
 
-// The two cameras' current pictures (both the same size).
+// The two cameras' current pictures (both the same size), and each
+// camera's last differenced frames.
 struct StereoViews {
   ReldispPlane left, right;
+  FramePair motion[2];
 };
 
 struct Agreement {
@@ -32,5 +35,15 @@ struct Agreement {
 constexpr int kAgreementSearch = 8;
 Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
                           double disparity, double vertical_offset);
+
+// Whether an extremity pair is one edge of one mover seen twice: the two
+// cameras' frame differences in a band at the extremity (side 0: the
+// left-most, the band reaching inwards to the right; 1: the right-most)
+// compared at the pair's own disparity, the best within
+// kExtremitySearch px.  Rows y0..y1 are the left camera's.
+constexpr int kExtremitySearch = 3;
+Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
+                              double right_x, double y0, double y1,
+                              double vertical_offset);
 
 }  // namespace reldisp

@@ -214,6 +214,12 @@ typedef struct
   double disparity;
   double raw_disparity;         /* this frame's mean of the valid pairs, px */
   int smoothed;                 /* boolean: disparity went through the filter */
+  /* How sure the measurement is, 0..1 (0 when not valid): how well the two
+   * regions agree as one thing (rows, widths, the pictures), times how well
+   * its extremity pairs agree with each other or with the pictures at each
+   * extremity (0.5 where nothing could be compared), times 0.7 when only
+   * one pair is valid. */
+  double confidence;
   int leftmost_valid;
   int rightmost_valid;
   double leftmost_disparity;    /* left camera x0 - right camera x0, px */

@@ -118,6 +118,26 @@ foreach case : ['mjpeg', 'mjpeg-still', 'mixed', 'h264', 'distortion']
   )
 endforeach
 
+# Real camera footage (clips from Debian's opencv-doc, fetched by
+# tests/fetch-footage.sh) cropped into stereo pairs with known shifts.
+footage_dir = meson.project_build_root() / 'footage'
+footage_cases = [['vtest', '8'], ['vtest', '16'], ['vtest', '32'],
+  ['vtest', '48'], ['vtest', '64'], ['tree', '8'], ['tree', '16'],
+  ['tree', '32'], ['vtest-paper', '16'], ['vtest-paper', '48']]
+foreach case : footage_cases
+  env = environment(gst_test_env_vars)
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'footage-' + case[0] + '-' + case[1] + '.registry')
+  env.set('RELDISP_FOOTAGE_DIR', footage_dir)
+  test('e2e/footage-' + case[0] + '-' + case[1], python3,
+    args : [meson.current_source_dir() / 'e2e/footage.py', case[0], case[1]],
+    env : env,
+    timeout : 300,
+    # Like the webcam suite: long runs, kept out of the sanitizer runs.
+    suite : 'footage',
+    depends : [reldisp_plugin, test_plugin_links],
+  )
+endforeach
+
 foreach scenario : ['stand', 'walk', 'rotate', 'flicker']
   env = environment(gst_test_env_vars)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'e2e-' + scenario + '.registry')

@@ -44,6 +44,7 @@ typedef struct
   guint offset_count;
   gdouble offset_sum;
   gdouble raw_disparity_sum;
+  gdouble confidence_sum;
   gboolean have_box[2];
   gdouble box[2][4];
   gint width;

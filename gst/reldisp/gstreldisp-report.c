@@ -64,6 +64,7 @@ object_of_result (const ReldispObject * o, gboolean has_distance,
   if (o->valid) {
     out->disparity = o->disparity;
     out->raw_disparity = o->raw_disparity;
+    out->confidence = o->confidence;
     out->relative_distance = o->relative_distance;
     if (has_distance)
       out->distance = o->distance;
@@ -101,6 +102,7 @@ set_object_fields (GstStructure * s, const GstRelDispObject * o,
       "valid", G_TYPE_BOOLEAN, o->valid,
       "disparity", G_TYPE_DOUBLE, o->disparity,
       "raw-disparity", G_TYPE_DOUBLE, o->raw_disparity,
+      "confidence", G_TYPE_DOUBLE, o->confidence,
       "leftmost-valid", G_TYPE_BOOLEAN, o->leftmost_valid,
       "rightmost-valid", G_TYPE_BOOLEAN, o->rightmost_valid,
       "leftmost-disparity", G_TYPE_DOUBLE, o->leftmost_disparity,
@@ -232,6 +234,7 @@ gst_reldisp_summary_add (GstRelDispSummary * sum,
     sum->valid_frames++;
     sum->disparity_sum += o->disparity;
     sum->raw_disparity_sum += o->raw_disparity;
+    sum->confidence_sum += o->confidence;
     sum->offset_count++;
     sum->offset_sum += o->vertical_offset;
   }
@@ -265,6 +268,7 @@ gst_reldisp_structure_of_summary (const GstRelDispSummary * sum,
   mean.valid = sum->valid_frames > 0;
   mean.disparity = mean_or_zero (sum->disparity_sum, sum->valid_frames);
   mean.raw_disparity = mean_or_zero (sum->raw_disparity_sum, sum->valid_frames);
+  mean.confidence = mean_or_zero (sum->confidence_sum, sum->valid_frames);
   mean.leftmost_valid = sum->leftmost_count > 0;
   mean.rightmost_valid = sum->rightmost_count > 0;
   mean.leftmost_disparity = mean_or_zero (sum->leftmost_sum,
@@ -314,6 +318,7 @@ set_meta_nearest (GstRelDispMeta * meta, const GstRelDispObject * o)
 {
   meta->valid = o->valid;
   meta->disparity = o->disparity;
+  meta->confidence = o->confidence;
   meta->leftmost_valid = o->leftmost_valid;
   meta->rightmost_valid = o->rightmost_valid;
   meta->leftmost_disparity = o->leftmost_disparity;

@@ -59,10 +59,12 @@
  * - `state` (string): "analysed", "first", "stale", "reset-size",
  *   "reset-time" or, for a summary, "summary"
  * - `id` (guint): the nearest object's id (0 when none); `raw-disparity`
- *   (gdouble): its disparity before #GstRelDisp:smoothing
+ *   (gdouble): its disparity before #GstRelDisp:smoothing; `confidence`
+ *   (gdouble, 0..1): how sure its measurement is
  * - `objects` (GstValueList of GstStructure "object"): every object seen by
  *   both cameras, nearest valid first, each with `id`, `age`, `valid`,
- *   `disparity`, `raw-disparity`, the extremity fields, `relative-distance`,
+ *   `disparity`, `raw-disparity`, `confidence`, the extremity fields,
+ *   `relative-distance`,
  *   `distance` (when known), `vertical-offset`, `left-box` and `right-box`
  * - `left-unmatched`, `right-unmatched` (guint): moving regions of one
  *   camera that nothing in the other matched

@@ -164,6 +164,30 @@ void test_two_figures() {
     g_assert_cmpfloat(static_cast<double>(held), >=, 0.9 * ids[k].size());
   }
   g_assert_cmpuint(majority_id(ids[0]), !=, majority_id(ids[1]));
+
+  // Confidence: none for what is not measured, some for what is, less
+  // with one pair than the most with two.
+  std::vector<double> one_pair, two_pairs;
+  for (const Frame &f : run.frames)
+    for (uint32_t i = 0; i < f.result.n_objects; i++) {
+      const ReldispObject &o = f.result.objects[i];
+      if (!o.valid) {
+        g_assert_cmpfloat(o.confidence, ==, 0.0);
+        continue;
+      }
+      g_assert_cmpfloat(o.confidence, >, 0.0);
+      g_assert_cmpfloat(o.confidence, <=, 1.0);
+      (o.leftmost_valid && o.rightmost_valid ? two_pairs : one_pair)
+          .push_back(o.confidence);
+    }
+  g_assert_false(two_pairs.empty());
+  const double most = *std::max_element(two_pairs.begin(), two_pairs.end());
+  g_test_message("confidence: median %.3f with two pairs (%zu), %.3f with one "
+                 "(%zu)",
+                 median(two_pairs), two_pairs.size(),
+                 one_pair.empty() ? 0.0 : median(one_pair), one_pair.size());
+  for (double c : one_pair) g_assert_cmpfloat(c, <=, 0.7 * most + 1e-9);
+  g_assert_cmpfloat(median(two_pairs), >=, 0.5);
 }
 
 void test_crossing_keeps_ids() {

@@ -186,17 +186,23 @@ void test_blocky_noise_is_not_motion() {
   reldisp_scene_free(scene);
 }
 
-// The picture evidence reads only inside both pictures, whatever boxes,
+// The picture evidence (the pictures, and the frame differences at
+// extremities) reads only inside both pictures, whatever boxes,
 // disparities and offsets it is given (the sanitizer runs check the reads;
 // the pictures are allocated to their exact size).
 void test_agreement_stays_inside() {
   const int w = 97, h = 61;
-  std::vector<uint8_t> left(w * h), right(w * h);
+  std::vector<uint8_t> left(w * h), right(w * h), left_before(w * h),
+      right_before(w * h);
   std::mt19937 rng(3);
-  for (uint8_t &v : left) v = static_cast<uint8_t>(rng());
-  for (uint8_t &v : right) v = static_cast<uint8_t>(rng());
-  const reldisp::StereoViews views{{left.data(), w, h, w},
-                                   {right.data(), w, h, w}};
+  for (std::vector<uint8_t> *picture :
+       {&left, &right, &left_before, &right_before})
+    for (uint8_t &v : *picture) v = static_cast<uint8_t>(rng());
+  const reldisp::StereoViews views{
+      {left.data(), w, h, w},
+      {right.data(), w, h, w},
+      {{left.data(), w, left_before.data(), w, w, h},
+       {right.data(), w, right_before.data(), w, w, h}}};
   std::uniform_real_distribution<double> position(-40.0, 140.0);
   int measured = 0;
   for (int i = 0; i < 20000; i++) {
@@ -214,6 +220,21 @@ void test_agreement_stays_inside() {
     }
   }
   // Some of the boxes were measured, not all refused as outside.
+  g_assert_cmpint(measured, >, 100);
+
+  // The frame differences at extremities, likewise.
+  measured = 0;
+  for (int i = 0; i < 20000; i++) {
+    const double y0 = position(rng);
+    const reldisp::Agreement a = reldisp::extremity_agreement(
+        views, i % 2, position(rng), position(rng) - 20.0, y0,
+        y0 + position(rng) + 40.0, (position(rng) - 50.0) / 4.0);
+    if (std::isfinite(a.correlation)) {
+      g_assert_cmpfloat(a.correlation, <=, 1.0 + 1e-9);
+      g_assert_cmpint(std::abs(a.shift), <=, reldisp::kExtremitySearch);
+      measured++;
+    }
+  }
   g_assert_cmpint(measured, >, 100);
 }
 

@@ -60,6 +60,10 @@ typedef struct _GstRelDispMeta GstRelDispMeta;
  * @vertical_offset: left minus right top/bottom edges, camera pixels
  * @left_box: x0, y0, x1, y1 of the object in the left camera, camera pixels
  * @right_box: the same in the right camera
+ * @confidence: how sure the measurement is, 0..1 (0 when not valid): the
+ *   two regions' agreement as one thing, times how well the extremity pairs
+ *   are borne out (by each other, or by the pictures at each extremity),
+ *   times 0.7 with one valid pair
  *
  * One moving object seen by both cameras.
  */
@@ -79,6 +83,7 @@ typedef struct
   gdouble vertical_offset;
   gdouble left_box[4];
   gdouble right_box[4];
+  gdouble confidence;
 } GstRelDispObject;
 
 /**
@@ -119,6 +124,7 @@ typedef struct
  * @far_disparity: the disparity of the farthest movers seen (px); a point
  *   at infinity shows at most this, so a negative value means the cameras
  *   toe in by at least that much
+ * @confidence: the first object's confidence (see #GstRelDispObject)
  *
  * Values are those of the reldisp element message for the same frame.
  */
@@ -156,6 +162,7 @@ struct _GstRelDispMeta
   gdouble vertical_offset_estimate;
   gboolean far_known;
   gdouble far_disparity;
+  gdouble confidence;
 
   /*< private >*/
   gpointer _gst_reserved[GST_PADDING_LARGE];

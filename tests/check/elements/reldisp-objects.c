@@ -65,19 +65,23 @@ count_objects (const GstStructure * s, gpointer data)
   for (i = 0; i < n; i++) {
     const GstStructure *o =
         gst_value_get_structure (gst_value_list_get_value (list, i));
-    gboolean ok;
+    gboolean ok = FALSE;
     guint id;
-    gdouble d, raw;
+    gdouble d, raw, confidence = -1.0;
 
     fail_unless (gst_structure_has_name (o, "object"));
     seen->fields_ok &= gst_structure_get_uint (o, "id", &id) &&
         gst_structure_get_double (o, "disparity", &d) &&
         gst_structure_get_double (o, "raw-disparity", &raw) &&
+        gst_structure_get_double (o, "confidence", &confidence) &&
         gst_structure_get_boolean (o, "valid", &ok) &&
         gst_structure_has_field (o, "left-box") &&
         gst_structure_has_field (o, "right-box") &&
         gst_structure_has_field (o, "distance");
     valid += ok;
+    /* Something measured is believed somewhat, nothing else at all. */
+    fail_unless (ok ? confidence > 0.0 && confidence <= 1.0 :
+        confidence == 0.0, "confidence %f (valid %d)", confidence, ok);
     if (i == 0) {
       guint top_id;
       gdouble top_d;
@@ -112,7 +116,11 @@ check_meta (G_GNUC_UNUSED GstPad * pad, GstPadProbeInfo * info, gpointer data)
     fail_unless (o->left_box[2] > o->left_box[0]);
     if (o->valid)
       fail_unless (isfinite (o->distance) && o->distance > 0.0);
+    fail_unless (o->valid ? o->confidence > 0.0 && o->confidence <= 1.0 :
+        o->confidence == 0.0);
   }
+  if (n > 0)
+    fail_unless_equals_float (meta->confidence, meta->objects[0].confidence);
   if (n >= 2 && meta->objects[0].valid && meta->objects[1].valid) {
     (*with_two)++;
     /* Nearest first. */
