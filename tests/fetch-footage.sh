@@ -20,7 +20,11 @@ trap 'rm -rf "$tmp"' EXIT
 # As root apt drops to its own user to download, which cannot write here.
 sandbox=
 [ "$(id -u)" = 0 ] && sandbox="-o APT::Sandbox::User=root"
-if ! (cd "$tmp" && apt-get download -q $sandbox opencv-doc); then
+download() {
+  (cd "$tmp" && apt-get download -q $sandbox opencv-doc)
+}
+# Package lists that are missing or stale are refreshed once, as root.
+if ! download && ! { [ "$(id -u)" = 0 ] && apt-get update -q && download; }; then
   echo "fetch-footage: could not download opencv-doc (apt-get update first?);" \
     "the footage tests will fail" >&2
   exit 1
