@@ -27,6 +27,7 @@ import gi
 
 gi.require_version("Gst", "1.0")
 from gi.repository import Gst  # noqa: E402
+from messages import element_messages  # noqa: E402
 
 # The views leave this many columns of the frame out, so that every shift
 # up to it has views of one width.
@@ -50,42 +51,25 @@ def pipeline(path, decoder, shift, reldisp_extra=""):
 
 
 def measure(description, shift):
-    pipe = Gst.parse_launch(description)
-    bus = pipe.get_bus()
     frames = objects = pairs = off = gross = 0
     worst = []
-    pipe.set_state(Gst.State.PLAYING)
-    try:
-        while True:
-            msg = bus.timed_pop_filtered(
-                60 * Gst.SECOND, Gst.MessageType.ELEMENT |
-                Gst.MessageType.EOS | Gst.MessageType.ERROR)
-            if msg is None:
-                raise RuntimeError("the pipeline stalled")
-            if msg.type == Gst.MessageType.ERROR:
-                raise RuntimeError(str(msg.parse_error()))
-            if msg.type == Gst.MessageType.EOS:
-                break
-            s = msg.get_structure()
-            if (s.get_name() != "reldisp" or
-                    s.get_value("state") != "analysed"):
+    for s in element_messages(description):
+        if s.get_name() != "reldisp" or s.get_value("state") != "analysed":
+            continue
+        frames += 1
+        for o in s.get_value("objects") or []:
+            if not o.get_value("valid"):
                 continue
-            frames += 1
-            for o in s.get_value("objects") or []:
-                if not o.get_value("valid"):
+            objects += 1
+            for side in ("leftmost", "rightmost"):
+                if not o.get_value(side + "-valid"):
                     continue
-                objects += 1
-                for side in ("leftmost", "rightmost"):
-                    if not o.get_value(side + "-valid"):
-                        continue
-                    error = abs(o.get_value(side + "-disparity") - shift)
-                    pairs += 1
-                    off += error > WITHIN_PX
-                    gross += error > GROSS_PX
-                    if error > WITHIN_PX:
-                        worst.append((round(error, 1), frames, side))
-    finally:
-        pipe.set_state(Gst.State.NULL)
+                error = abs(o.get_value(side + "-disparity") - shift)
+                pairs += 1
+                off += error > WITHIN_PX
+                gross += error > GROSS_PX
+                if error > WITHIN_PX:
+                    worst.append((round(error, 1), frames, side))
     return {"frames": frames, "objects": objects, "pairs": pairs,
             "off": off, "gross": gross, "worst": sorted(worst)[-5:]}
 

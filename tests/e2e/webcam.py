@@ -24,6 +24,7 @@ import gi
 
 gi.require_version("Gst", "1.0")
 from gi.repository import Gst  # noqa: E402
+from messages import element_messages  # noqa: E402
 
 WIDTH, HEIGHT = 640, 480
 BASELINE, HFOV = 0.08, 60
@@ -60,42 +61,26 @@ def pipeline(scenario, frames, codec, src_extra="", reldisp_extra="",
 
 def run(description):
     """Frames as (measurement, truth figures), joined on the timestamp."""
-    pipe = Gst.parse_launch(description)
-    bus = pipe.get_bus()
     measured, truth = {}, {}
-    pipe.set_state(Gst.State.PLAYING)
-    try:
-        while True:
-            msg = bus.timed_pop_filtered(
-                60 * Gst.SECOND, Gst.MessageType.ELEMENT |
-                Gst.MessageType.EOS | Gst.MessageType.ERROR)
-            if msg is None:
-                raise RuntimeError("the pipeline stalled")
-            if msg.type == Gst.MessageType.ERROR:
-                raise RuntimeError(str(msg.parse_error()))
-            if msg.type == Gst.MessageType.EOS:
-                break
-            s = msg.get_structure()
-            if s.get_name() == "reldisp":
-                objects = []
-                for o in s.get_value("objects") or []:
-                    if o.get_value("valid"):
-                        objects.append({
-                            "disparity": o.get_value("disparity"),
-                            "distance": o.get_value("distance"),
-                            "box": list(o.get_value("left-box")),
-                        })
-                measured[s.get_value("timestamp")] = {
-                    "valid": bool(s.get_value("valid")),
-                    "objects": objects,
-                }
-            elif s.get_name() == "reldisptestsrc":
-                truth[s.get_value("timestamp")] = [
-                    {"disparity": f.get_value("disparity"),
-                     "depth": f.get_value("depth")}
-                    for f in s.get_value("figures")]
-    finally:
-        pipe.set_state(Gst.State.NULL)
+    for s in element_messages(description):
+        if s.get_name() == "reldisp":
+            objects = []
+            for o in s.get_value("objects") or []:
+                if o.get_value("valid"):
+                    objects.append({
+                        "disparity": o.get_value("disparity"),
+                        "distance": o.get_value("distance"),
+                        "box": list(o.get_value("left-box")),
+                    })
+            measured[s.get_value("timestamp")] = {
+                "valid": bool(s.get_value("valid")),
+                "objects": objects,
+            }
+        elif s.get_name() == "reldisptestsrc":
+            truth[s.get_value("timestamp")] = [
+                {"disparity": f.get_value("disparity"),
+                 "depth": f.get_value("depth")}
+                for f in s.get_value("figures")]
     return [(measured[t], truth[t]) for t in sorted(measured) if t in truth]
 
 
