@@ -27,15 +27,6 @@ struct CalibrationPoint {
   double distance;
 };
 
-// A camera's frame that came without the other camera's (see
-// hold_unpaired_frame).
-struct HeldFrame {
-  bool present = false;
-  std::vector<uint8_t> pixels;
-  int width = 0, height = 0;
-  int64_t exposure = 0;  // ns
-};
-
 }  // namespace
 
 struct _ReldispAnalyzer {
@@ -47,7 +38,8 @@ struct _ReldispAnalyzer {
   int64_t reference_time = 0;
   // When each camera's reference frame was exposed (ns).
   int64_t reference_exposure[2] = {0, 0};
-  HeldFrame held[2];
+  // When each camera's held frame (CameraMotion::hold) was exposed (ns).
+  int64_t held_exposure[2] = {0, 0};
   // The nearest valid object's recent disparities (the same id, oldest
   // first), for calibration.
   bool have_nearest = false;
@@ -325,39 +317,28 @@ ReldispStatus fail(ReldispAnalyzer *a, ReldispStatus status,
 void hold_unpaired_frame(ReldispAnalyzer *a, int camera,
                          const ReldispPlane &frame, int64_t exposure) {
   const int other = 1 - camera;
-  const reldisp::CameraMotion &motion = a->cameras[camera];
+  reldisp::CameraMotion &motion = a->cameras[camera];
   if (!motion.has_reference() || !a->cameras[other].has_reference() ||
       frame.width != motion.width() || frame.height != motion.height())
     return;
   const int64_t target = a->reference_exposure[other];
-  HeldFrame &held = a->held[camera];
-  const int64_t best =
-      held.present ? held.exposure : a->reference_exposure[camera];
+  const int64_t best = motion.has_held() ? a->held_exposure[camera]
+                                         : a->reference_exposure[camera];
   if (std::llabs(exposure - target) >= std::llabs(best - target)) return;
-  held.present = false;  // until it is copied
-  held.pixels.resize(static_cast<size_t>(frame.width) * frame.height);
-  for (int y = 0; y < frame.height; y++)
-    std::memcpy(held.pixels.data() + static_cast<size_t>(y) * frame.width,
-                frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
-                frame.width);
-  held.width = frame.width;
-  held.height = frame.height;
-  held.exposure = exposure;
-  held.present = true;
+  motion.hold(frame);
+  a->held_exposure[camera] = exposure;
 }
 
 // Before a stereo frame is analysed: a held frame other than the current
 // one becomes its camera's reference.
 void use_held_frames(ReldispAnalyzer *a, const int64_t exposures[2]) {
   for (int c = 0; c < 2; c++) {
-    HeldFrame &held = a->held[c];
-    if (held.present && held.exposure < exposures[c]) {
-      const ReldispPlane plane{held.pixels.data(), held.width, held.height,
-                               held.width};
-      a->cameras[c].store_reference(plane, false);
-      a->reference_exposure[c] = held.exposure;
+    reldisp::CameraMotion &motion = a->cameras[c];
+    if (motion.has_held() && a->held_exposure[c] < exposures[c]) {
+      motion.use_held();
+      a->reference_exposure[c] = a->held_exposure[c];
     }
-    held.present = false;
+    motion.drop_held();
   }
 }
 
@@ -429,7 +410,6 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
                                   : RELDISP_FRAME_FIRST;
     for (int c = 0; c < 2; c++) {
       a->cameras[c].reset();
-      a->held[c].present = false;
       a->cameras[c].store_reference(*frames[c], borrow);
       a->reference_exposure[c] = exposures[c];
       clear_mask(masks[c], mask_strides[c], width, height);
@@ -680,7 +660,6 @@ void reldisp_analyzer_reset(ReldispAnalyzer *analyzer) {
   if (!analyzer) return;
   analyzer->cameras[0].reset();
   analyzer->cameras[1].reset();
-  analyzer->held[0].present = analyzer->held[1].present = false;
   analyzer->tracker.reset();
   analyzer->have_time = false;
   analyzer->have_nearest = false;

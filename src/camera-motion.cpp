@@ -46,8 +46,22 @@ constexpr double kDarkLevel = 32.0;
 
 }  // namespace
 
+namespace {
+
+// The frame's pixels, rows packed, into pixels.
+void copy_rows(const ReldispPlane &frame, std::vector<uint8_t> &pixels) {
+  pixels.resize(static_cast<size_t>(frame.width) * frame.height);
+  for (int y = 0; y < frame.height; y++)
+    std::memcpy(pixels.data() + static_cast<size_t>(y) * frame.width,
+                frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
+                frame.width);
+}
+
+}  // namespace
+
 void CameraMotion::reset() {
   have_reference_ = false;
+  have_held_ = false;
   reference_borrowed_ = false;
   reference_data_ = nullptr;
   width_ = 0;
@@ -70,13 +84,21 @@ void CameraMotion::store_reference(const ReldispPlane &frame, bool borrow) {
     set_reference(frame.data, frame.stride, true);
     return;
   }
-  reference_.resize(static_cast<size_t>(frame.width) * frame.height);
-  for (int y = 0; y < frame.height; y++) {
-    std::memcpy(reference_.data() + static_cast<size_t>(y) * frame.width,
-                frame.data + static_cast<ptrdiff_t>(y) * frame.stride,
-                frame.width);
-  }
+  copy_rows(frame, reference_);
   set_reference(reference_.data(), frame.width, false);
+}
+
+void CameraMotion::hold(const ReldispPlane &frame) {
+  have_held_ = false;  // until it is copied
+  copy_rows(frame, held_);
+  have_held_ = true;
+}
+
+void CameraMotion::use_held() {
+  if (!have_held_) return;
+  std::swap(reference_, held_);
+  set_reference(reference_.data(), width_, false);
+  have_held_ = false;
 }
 
 void CameraMotion::own_reference() {

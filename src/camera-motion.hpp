@@ -77,6 +77,15 @@ class CameraMotion {
   // std::bad_alloc.
   void own_reference();
 
+  // A frame kept aside (copied) that may become the reference later
+  // without being copied again: a faster camera's frame that came alone.
+  // Throws std::bad_alloc; the frame has the reference's size.
+  void hold(const ReldispPlane &frame);
+  bool has_held() const { return have_held_; }
+  // The held frame becomes the reference; or is let go.
+  void use_held();
+  void drop_held() { have_held_ = false; }
+
   // The frame and reference of the last analyse(): what its motion was
   // made of.  Valid until the analyzer's call returns (the reference is
   // the caller's previous frame, or the camera's own copy of it).
@@ -113,6 +122,8 @@ class CameraMotion {
   bool reference_borrowed_ = false;
   std::vector<uint8_t> reference_;
   std::vector<uint8_t> next_reference_;
+  bool have_held_ = false;
+  std::vector<uint8_t> held_;
 
   FramePair last_pair_{};
   MotionFilter filter_;

@@ -4,8 +4,21 @@
 
 #pragma once
 
+#include <glib.h>
+
+#include <algorithm>
+#include <vector>
+
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
+
+// The median of errors, the upper one of an even count (not empty).
+inline double median_error(std::vector<double> errors) {
+  g_assert_false(errors.empty());
+  const auto middle = errors.begin() + errors.size() / 2;
+  std::nth_element(errors.begin(), middle, errors.end());
+  return *middle;
+}
 
 // The truth an object's disparity stands for: the mean of the truth of the
 // pairs it used.

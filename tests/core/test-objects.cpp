@@ -112,12 +112,6 @@ const ReldispObject *object_of(const ReldispResult &r,
   return best;
 }
 
-double median(std::vector<double> v) {
-  g_assert_false(v.empty());
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 uint32_t majority_id(const std::vector<uint32_t> &ids) {
   std::map<uint32_t, int> count;
   for (uint32_t id : ids) count[id]++;
@@ -155,7 +149,7 @@ void test_two_figures() {
   g_test_message("two: both figures measured in %d of %d frames", both, n);
   g_assert_cmpint(both, >=, n * 8 / 10);
   for (int k = 0; k < 2; k++) {
-    const double e = median(errors[k]);
+    const double e = median_error(errors[k]);
     const uint32_t id = majority_id(ids[k]);
     const auto held = std::count(ids[k].begin(), ids[k].end(), id);
     g_test_message("figure %d: median |error| %.3f px, id %u in %ld of %zu", k,
@@ -182,12 +176,13 @@ void test_two_figures() {
     }
   g_assert_false(two_pairs.empty());
   const double most = *std::max_element(two_pairs.begin(), two_pairs.end());
-  g_test_message("confidence: median %.3f with two pairs (%zu), %.3f with one "
-                 "(%zu)",
-                 median(two_pairs), two_pairs.size(),
-                 one_pair.empty() ? 0.0 : median(one_pair), one_pair.size());
+  g_test_message(
+      "confidence: median %.3f with two pairs (%zu), %.3f with one "
+      "(%zu)",
+      median_error(two_pairs), two_pairs.size(),
+      one_pair.empty() ? 0.0 : median_error(one_pair), one_pair.size());
   for (double c : one_pair) g_assert_cmpfloat(c, <=, 0.7 * most + 1e-9);
-  g_assert_cmpfloat(median(two_pairs), >=, 0.5);
+  g_assert_cmpfloat(median_error(two_pairs), >=, 0.5);
 }
 
 void test_crossing_keeps_ids() {
@@ -334,7 +329,7 @@ double median_distance(const ReldispParams &params, double distance) {
         f.result.objects[0].has_distance)
       d.push_back(f.result.objects[0].distance);
   g_assert_cmpuint(d.size(), >=, 10);
-  return median(d);
+  return median_error(d);
 }
 
 void calibrate_at(Run &run, double distance, ReldispCalibration &c) {
@@ -476,10 +471,10 @@ void test_far_disparity() {
     truth.push_back(f.truth.figures[0].disparity);
   const ReldispAlignment &al = run.frames.back().result.alignment;
   g_test_message("far disparity %.2f px from %u samples (truth %.2f px)",
-                 al.far_disparity, al.far_samples, median(truth));
+                 al.far_disparity, al.far_samples, median_error(truth));
   g_assert_true(al.far_known);
   g_assert_cmpfloat(al.far_disparity, <, 0.0);
-  g_assert_cmpfloat(std::fabs(al.far_disparity - median(truth)), <=, 1.5);
+  g_assert_cmpfloat(std::fabs(al.far_disparity - median_error(truth)), <=, 1.5);
 
   Run parallel(scene_params(RELDISP_SCENARIO_STAND), analyzer_params());
   parallel.play(4.0);

@@ -108,11 +108,7 @@ Errors play(const Timing &timing, double seconds, double measure_from,
     e.off_5px += err > 5.0;
     errors.push_back(err);
   }
-  if (!errors.empty()) {
-    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2,
-                     errors.end());
-    e.median = errors[errors.size() / 2];
-  }
+  if (!errors.empty()) e.median = median_error(errors);
   reldisp_analyzer_free(analyzer);
   reldisp_scene_free(scene);
   return e;

@@ -70,11 +70,7 @@ LensErrors play_through_lens(const ReldispParams &params) {
   }
   LensErrors e;
   e.outer = static_cast<int>(errors.size());
-  if (!errors.empty()) {
-    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2,
-                     errors.end());
-    e.median = errors[errors.size() / 2];
-  }
+  if (!errors.empty()) e.median = median_error(errors);
   reldisp_analyzer_free(analyzer);
   reldisp_scene_free(scene);
   return e;
