@@ -37,10 +37,15 @@ typedef enum
   RELDISP_SCENARIO_SIDEWAYS,
   /* One figure standing motionless at the stand distance: nothing moves,
    * so every report is false (noise, compression, flicker). */
-  RELDISP_SCENARIO_STILL
+  RELDISP_SCENARIO_STILL,
+  /* A plaza: six figures at 1.5 m to 8 m walking in different directions,
+   * entering and leaving the views (one camera sees them first), passing
+   * behind one another, each casting a shadow on a textured floor, and a
+   * long thin tape fluttering across the picture at 3.5 m. */
+  RELDISP_SCENARIO_CROWD
 } ReldispScenario;
 
-#define RELDISP_SCENE_MAX_FIGURES 2
+#define RELDISP_SCENE_MAX_FIGURES 8
 
 typedef struct
 {
@@ -67,7 +72,8 @@ typedef struct
 {
   double depth;                 /* metres from the cameras' baseline */
   /* Image disparity (left x - right x, px) of the figure's centre and of
-   * its left-most and right-most points as the left camera sees them. */
+   * its left-most and right-most points as the left camera sees them
+   * (those of its shadow where the shadow reaches further). */
   double disparity;
   double leftmost_disparity;
   double rightmost_disparity;
@@ -76,6 +82,13 @@ typedef struct
   /* Image x of the left-most and right-most points in each view. */
   double leftmost_x[2];
   double rightmost_x[2];
+  /* The figure's own number, 1 up, the same in every frame. */
+  int id;
+  /* Left to right, the figure and its shadow lie wholly inside both views
+   * (it may be cut at the top or bottom). */
+  int within_both_views;
+  /* A nearer figure overlaps it in either view. */
+  int occluded;
 } ReldispFigureTruth;
 
 typedef struct
@@ -83,6 +96,9 @@ typedef struct
   int n_figures;
   ReldispFigureTruth figures[RELDISP_SCENE_MAX_FIGURES];
   double brightness;            /* the global gain applied this frame */
+  /* The disparity of a moving thing that is no figure (the crowd's tape);
+   * 0 when there is none. */
+  double band_disparity;
 } ReldispSceneTruth;
 
 typedef struct _ReldispScene ReldispScene;

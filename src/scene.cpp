@@ -23,6 +23,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kCameraHeight = 1.3;  // metres above the floor
 constexpr double kWallDepth = 6.0;     // metres
+constexpr double kCrowdWallDepth = 12.0;
 constexpr double kDeg = kPi / 180.0;
 
 // Figure geometry in its own plane: s across (m, + to the image right), y up
@@ -134,6 +135,46 @@ struct Camera {
   reldisp::Lens lens;  // its radial distortion about (cx, cy)
 };
 
+// The crowd's tape: a strip of kBandHalfHeight each side of a line at
+// kBandY that ripples up and down, in the plane z = kBandDepth, over
+// |x| <= kBandHalfLength.
+constexpr double kBandDepth = 3.5;
+constexpr double kBandY = 1.9;
+constexpr double kBandHalfHeight = 0.025;
+constexpr double kBandHalfLength = 5.0;
+constexpr double kBandRipple = 0.06;  // the most the line moves, m
+
+double band_centre(double x, double t) {
+  return kBandY + 0.04 * std::sin(2 * kPi * (x / 1.3 - 0.8 * t)) +
+         0.02 * std::sin(2 * kPi * (x / 0.45 + 1.7 * t));
+}
+
+// A figure's shadow on the floor: an ellipse in front of it and to its
+// right (a light high behind the figures), darkening the floor by
+// kShadowDepth inside a soft rim of kShadowRim.
+constexpr double kShadowOffsetX = 0.1, kShadowOffsetZ = -0.2;
+constexpr double kShadowRadiusX = 0.22, kShadowRadiusZ = 0.2;
+constexpr double kShadowDepth = 0.45, kShadowRim = 0.15;
+
+// What besides the figures a scenario shows.
+struct Scenery {
+  double wall_depth = kWallDepth;
+  bool floor = false;  // a textured floor below the wall, with shadows
+  bool band = false;   // the tape
+  double t = 0.0;      // for the tape's ripple
+};
+
+Scenery scenery_at(const ReldispSceneParams &p, double t) {
+  Scenery s;
+  s.t = t;
+  if (p.scenario == RELDISP_SCENARIO_CROWD) {
+    s.wall_depth = kCrowdWallDepth;
+    s.floor = true;
+    s.band = true;
+  }
+  return s;
+}
+
 bool in_capsule(double s, double y, double ax, double ay, double bx, double by,
                 double r) {
   const double vx = bx - ax, vy = by - ay;
@@ -205,6 +246,34 @@ double triangle(double phase) {
   return p < 0.5 ? 2 * p : 2 - 2 * p;
 }
 
+// Arms swinging at their own pace about a mean angle (degrees).
+Figure walker(double x, double z, double t, double rate, double phase) {
+  const double a = (12 + 9 * std::sin(2 * kPi * rate * t + phase)) * kDeg;
+  const double b = (12 + 9 * std::sin(2 * kPi * rate * t + phase + 1.3)) * kDeg;
+  return {x, z, 0.0, {a, b}};
+}
+
+// Back and forth between -reach and reach metres over period seconds.
+double pace(double t, double period, double phase, double reach) {
+  return reach * (2 * triangle(t / period + phase) - 1);
+}
+
+int crowd_at(double t, Figure *out) {
+  // Each lane beyond its view at either end: the figures enter and leave,
+  // and near the edge one camera sees a figure the other does not yet.
+  out[0] = walker(pace(t, 11.0, 0.0, 1.9), 1.5, t, 1.1, 0.0);
+  out[1] = walker(pace(t, 9.0, 0.3, 2.5), 2.5, t, 1.3, 1.0);
+  // Walking away and back, diagonally.
+  out[2] = walker(-0.3 + pace(t, 10.0, 0.6, 0.6),
+                  3.3 + 1.3 * triangle(t / 10.0 + 0.6), t, 0.9, 2.0);
+  out[3] = walker(pace(t, 13.0, 0.5, 3.6), 5.0, t, 1.2, 3.0);
+  out[4] = walker(pace(t, 16.0, 0.15, 4.4), 6.5, t, 1.0, 4.0);
+  // Standing far off, waving.
+  const double wave = (25 + 20 * std::sin(2 * kPi * 0.7 * t)) * kDeg;
+  out[5] = {1.6, 8.0, 0.0, {8 * kDeg, wave}};
+  return 6;
+}
+
 int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
   switch (p.scenario) {
     case RELDISP_SCENARIO_WALK: {
@@ -256,6 +325,8 @@ int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
     case RELDISP_SCENARIO_STILL:
       out[0] = {0.0, p.distance, 0.0, {8 * kDeg, 8 * kDeg}};
       return 1;
+    case RELDISP_SCENARIO_CROWD:
+      return crowd_at(t, out);
   }
   return 0;
 }
@@ -303,8 +374,63 @@ struct PixelBox {
   int x0, y0, x1, y1;
 };
 
-PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
-                       int height) {
+// The image box of world points, widened by a pixel each way for
+// rounding, into box (which starts empty or holds earlier points); false
+// when a point is behind the camera.
+struct ImageBounds {
+  double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+  bool add(const Camera &cam, const Vec3 &w) {
+    double u, v;
+    if (!project(cam, w, u, v)) return false;
+    reldisp::distort_point(cam.lens, u, v);
+    u0 = std::min(u0, u);
+    u1 = std::max(u1, u);
+    v0 = std::min(v0, v);
+    v1 = std::max(v1, v);
+    return true;
+  }
+  PixelBox pixels(int width, int height) const {
+    auto clamp_to = [](double value, int limit) {
+      return static_cast<int>(
+          std::clamp(value, 0.0, static_cast<double>(limit)));
+    };
+    return {clamp_to(std::floor(u0) - 1, width),
+            clamp_to(std::floor(v0) - 1, height),
+            clamp_to(std::ceil(u1) + 1, width),
+            clamp_to(std::ceil(v1) + 1, height)};
+  }
+};
+
+// The floor rectangle holding a figure's shadow, sampled along its edges.
+template <typename Visit>
+void shadow_outline(const Figure &f, int samples, Visit visit) {
+  const double x0 = f.x + kShadowOffsetX - kShadowRadiusX;
+  const double x1 = f.x + kShadowOffsetX + kShadowRadiusX;
+  const double z0 = f.z + kShadowOffsetZ - kShadowRadiusZ;
+  const double z1 = f.z + kShadowOffsetZ + kShadowRadiusZ;
+  for (int k = 0; k <= samples; k++) {
+    const double a = static_cast<double>(k) / samples;
+    visit(Vec3{x0 + (x1 - x0) * a, 0.0, z0});
+    visit(Vec3{x0 + (x1 - x0) * a, 0.0, z1});
+    visit(Vec3{x0, 0.0, z0 + (z1 - z0) * a});
+    visit(Vec3{x1, 0.0, z0 + (z1 - z0) * a});
+  }
+}
+
+// The pixels the tape may cover at any ripple.
+PixelBox band_pixels(const Camera &cam, int width, int height) {
+  ImageBounds b;
+  constexpr double reach = kBandRipple + kBandHalfHeight;
+  for (int k = 0; k <= 64; k++) {
+    const double x = -kBandHalfLength + 2 * kBandHalfLength * k / 64;
+    for (double y : {kBandY - reach, kBandY + reach})
+      if (!b.add(cam, Vec3{x, y, kBandDepth})) return {0, 0, width, height};
+  }
+  return b.pixels(width, height);
+}
+
+PixelBox figure_pixels(const Camera &cam, const Figure &f, bool shadow,
+                       int width, int height) {
   constexpr double kReach = kShoulderS + kArmLength + kArmRadius;
   constexpr double kTop = kShoulderY + kArmLength + kArmRadius;
   constexpr double kBottom = kShoulderY - kArmLength - kArmRadius;
@@ -315,29 +441,21 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, int width,
   // The rectangle's outline, sampled along its edges: a distorting lens
   // bends them, and the image of the outline bounds the image of the inside.
   const int samples = cam.lens.distorts() ? 16 : 1;
-  double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+  ImageBounds b;
+  bool in_front = true;
   for (int k = 0; k <= samples; k++) {
     const double t = static_cast<double>(k) / samples;
     const double s_along = -kReach + 2 * kReach * t, y_along = kTop * t;
     const double points[4][2] = {
         {s_along, 0.0}, {s_along, kTop}, {-kReach, y_along}, {kReach, y_along}};
-    for (const auto &pt : points) {
-      double u, v;
-      if (!project(cam, figure_point(f, pt[0], pt[1]), u, v))
-        return {0, 0, width, height};
-      reldisp::distort_point(cam.lens, u, v);
-      u0 = std::min(u0, u);
-      u1 = std::max(u1, u);
-      v0 = std::min(v0, v);
-      v1 = std::max(v1, v);
-    }
+    for (const auto &pt : points)
+      in_front &= b.add(cam, figure_point(f, pt[0], pt[1]));
   }
-  auto clamp_to = [](double value, int limit) {
-    return static_cast<int>(std::clamp(value, 0.0, static_cast<double>(limit)));
-  };
-  return {
-      clamp_to(std::floor(u0) - 1, width), clamp_to(std::floor(v0) - 1, height),
-      clamp_to(std::ceil(u1) + 1, width), clamp_to(std::ceil(v1) + 1, height)};
+  if (shadow)
+    shadow_outline(f, samples,
+                   [&](const Vec3 &w) { in_front &= b.add(cam, w); });
+  if (!in_front) return {0, 0, width, height};
+  return b.pixels(width, height);
 }
 
 double brightness_at(const ReldispSceneParams &p, double t) {
@@ -355,9 +473,10 @@ struct Sample {
 
 // Only the figures whose bit is set in candidates can be hit; the wall
 // value, when known, is passed as wall (NaN: cast it).
-Sample cast(const _ReldispScene &scene, const Camera &cam,
-            const FigureGeometry *figures, int n, double u, double v,
-            unsigned candidates = ~0u,
+// Bit n of candidates stands for the tape.
+Sample cast(const _ReldispScene &scene, const Scenery &scenery,
+            const Camera &cam, const FigureGeometry *figures, int n, double u,
+            double v, unsigned candidates = ~0u,
             double wall = std::numeric_limits<double>::quiet_NaN()) {
   // Ray direction in world coordinates, through the ideal image point that
   // the lens shows at (u, v).
@@ -398,12 +517,44 @@ Sample cast(const _ReldispScene &scene, const Camera &cam,
     }
     hit = {1 + i, value};
   }
-  if (hit.id == 0 && !std::isnan(wall)) {
+  if (scenery.band && (candidates >> n & 1u) && dir.z > 1e-9) {
+    const double k = (kBandDepth - o.z) / dir.z;
+    const double x = o.x + k * dir.x, y = o.y + k * dir.y;
+    if (k < nearest && std::fabs(x) <= kBandHalfLength &&
+        std::fabs(y - band_centre(x, scenery.t)) <= kBandHalfHeight) {
+      nearest = k;
+      // Red and white stripes, 20 cm each.
+      const bool white = static_cast<long>(std::floor(x / 0.2)) & 1;
+      hit = {1 + n, white ? 215.0 : 95.0};
+    }
+  }
+  if (hit.id != 0) return hit;
+  // The floor, seen below the horizon short of the wall.
+  const double k_floor = dir.y < -1e-9 ? -o.y / dir.y : -1.0;
+  const bool on_floor = scenery.floor && k_floor > 0 &&
+                        o.z + k_floor * dir.z < scenery.wall_depth;
+  if (!std::isnan(wall)) {
     hit.value = wall;
-  } else if (hit.id == 0) {
-    const double k = (kWallDepth - o.z) / dir.z;
+  } else if (on_floor) {
+    const double fx = o.x + k_floor * dir.x, fz = o.z + k_floor * dir.z;
+    hit.value = scene.wall.at((fx + 4.0) * 160 + 517, fz * 160);
+  } else {
+    const double k = (scenery.wall_depth - o.z) / dir.z;
     const double wx = o.x + k * dir.x, wy = o.y + k * dir.y;
     hit.value = scene.wall.at((wx + 4.0) * 128, (wy + 1.0) * 128);
+  }
+  if (on_floor) {
+    const double fx = o.x + k_floor * dir.x, fz = o.z + k_floor * dir.z;
+    for (int i = 0; i < n; i++) {
+      if (!(candidates >> i & 1u)) continue;
+      const Figure &f = figures[i].figure;
+      const double dx = (fx - f.x - kShadowOffsetX) / kShadowRadiusX;
+      const double dz = (fz - f.z - kShadowOffsetZ) / kShadowRadiusZ;
+      const double r = std::sqrt(dx * dx + dz * dz);
+      if (r >= 1.0) continue;
+      const double darkness = std::min(1.0, (1.0 - r) / kShadowRim);
+      hit.value *= 1.0 - kShadowDepth * darkness;
+    }
   }
   return hit;
 }
@@ -450,7 +601,7 @@ const char *check_params(const ReldispSceneParams &p) {
   // Read as an int: a C caller may store any value in the enum field.
   int scenario;
   std::memcpy(&scenario, &p.scenario, sizeof(scenario));
-  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_STILL)
+  if (scenario < RELDISP_SCENARIO_WALK || scenario > RELDISP_SCENARIO_CROWD)
     return "unknown scenario";
   if (!(p.baseline > 0 && p.baseline <= 10))
     return "baseline must be in (0, 10] m";
@@ -467,6 +618,57 @@ const char *check_params(const ReldispSceneParams &p) {
   if (!(p.blur >= 0 && p.blur <= 10)) return "blur must be in [0, 10] px";
   if (!(std::fabs(p.distortion) <= 0.5)) return "distortion must be within 0.5";
   return nullptr;
+}
+
+// Points along a figure's silhouette (and its shadow's edge) in the
+// world: where its extremities in a picture lie.
+std::vector<Vec3> outline_of(const Figure &f, bool shadow) {
+  std::vector<std::array<double, 2>> outline;
+  for (int k = 0; k < 48; k++) {
+    const double a = 2 * kPi * k / 48;
+    outline.push_back(
+        {kHeadRadius * std::cos(a), kHeadY + kHeadRadius * std::sin(a)});
+  }
+  for (int side = 0; side < 2; side++) {
+    double ax, ay, bx, by;
+    arm_ends(f, side, ax, ay, bx, by);
+    for (int k = 0; k < 48; k++) {
+      const double a = 2 * kPi * k / 48;
+      outline.push_back(
+          {ax + kArmRadius * std::cos(a), ay + kArmRadius * std::sin(a)});
+      outline.push_back(
+          {bx + kArmRadius * std::cos(a), by + kArmRadius * std::sin(a)});
+    }
+  }
+  // Straight edges are sampled along their length: a silhouette cut by
+  // the frame edge has its extreme where the edge leaves the picture.
+  auto edge = [&](double s0, double y0, double s1, double y1) {
+    for (int k = 0; k <= 32; k++)
+      outline.push_back({s0 + (s1 - s0) * k / 32, y0 + (y1 - y0) * k / 32});
+  };
+  for (double s : {-kTorsoHalfWidth, kTorsoHalfWidth}) edge(s, 0.85, s, 1.45);
+  for (double s : {-0.14, 0.14}) edge(s, 0.0, s, 0.86);
+  for (int side = 0; side < 2; side++) {
+    double ax, ay, bx, by;
+    arm_ends(f, side, ax, ay, bx, by);
+    const double len = std::hypot(bx - ax, by - ay);
+    const double nx = -(by - ay) / len * kArmRadius;
+    const double ny = (bx - ax) / len * kArmRadius;
+    edge(ax + nx, ay + ny, bx + nx, by + ny);
+    edge(ax - nx, ay - ny, bx - nx, by - ny);
+  }
+  std::vector<Vec3> points;
+  points.reserve(outline.size() + (shadow ? 96 : 0));
+  for (const auto &pt : outline)
+    points.push_back(figure_point(f, pt[0], pt[1]));
+  if (shadow)
+    for (int k = 0; k < 96; k++) {
+      const double a = 2 * kPi * k / 96;
+      points.push_back({f.x + kShadowOffsetX + kShadowRadiusX * std::cos(a),
+                        0.0,
+                        f.z + kShadowOffsetZ + kShadowRadiusZ * std::sin(a)});
+    }
+  return points;
 }
 
 }  // namespace
@@ -538,6 +740,7 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
     FigureGeometry figures[RELDISP_SCENE_MAX_FIGURES];
     const int n = figures_at(p, t, placed);
     for (int i = 0; i < n; i++) figures[i] = geometry_of(placed[i]);
+    const Scenery scenery = scenery_at(p, t);
     const Camera cam = camera_for(p, view, width, height);
     const size_t pixels = static_cast<size_t>(width) * height;
     scene->ids.resize(pixels);
@@ -549,18 +752,21 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
       for (int y = 0; y < height; y++)
         for (int x = 0; x < width; x++)
           wall.values[static_cast<size_t>(y) * width + x] = static_cast<float>(
-              cast(*scene, cam, figures, 0, x + 0.5, y + 0.5).value);
+              cast(*scene, scenery, cam, figures, 0, x + 0.5, y + 0.5, 0u)
+                  .value);
       wall.width = width;
       wall.height = height;
     }
-    PixelBox boxes[RELDISP_SCENE_MAX_FIGURES];
+    PixelBox boxes[RELDISP_SCENE_MAX_FIGURES + 1];
     for (int i = 0; i < n; i++)
-      boxes[i] = figure_pixels(cam, placed[i], width, height);
-    // The figures a pixel may show (a bit each); casting only those gives
-    // the same samples as casting all of them.
+      boxes[i] = figure_pixels(cam, placed[i], scenery.floor, width, height);
+    const int n_boxes = n + (scenery.band ? 1 : 0);
+    if (scenery.band) boxes[n] = band_pixels(cam, width, height);
+    // The figures (and the tape) a pixel may show, a bit each; casting only
+    // those gives the same samples as casting all of them.
     auto candidates_at = [&](int x, int y) {
       unsigned bits = 0;
-      for (int i = 0; i < n; i++)
+      for (int i = 0; i < n_boxes; i++)
         if (x >= boxes[i].x0 && x < boxes[i].x1 && y >= boxes[i].y0 &&
             y < boxes[i].y1)
           bits |= 1u << i;
@@ -575,8 +781,8 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
           scene->values[i] = wall.values[i];
           continue;
         }
-        const Sample s = cast(*scene, cam, figures, n, x + 0.5, y + 0.5,
-                              candidates, wall.values[i]);
+        const Sample s = cast(*scene, scenery, cam, figures, n, x + 0.5,
+                              y + 0.5, candidates, wall.values[i]);
         scene->ids[i] = static_cast<uint8_t>(s.id);
         scene->values[i] = static_cast<float>(s.value);
       }
@@ -598,8 +804,9 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
         double sum = 0.0;
         for (double oy : kOffsetsY)
           for (double ox : kOffsetsX)
-            sum +=
-                cast(*scene, cam, figures, n, x + ox, y + oy, candidates).value;
+            sum += cast(*scene, scenery, cam, figures, n, x + ox, y + oy,
+                        candidates)
+                       .value;
         scene->values[i] = static_cast<float>(sum / 8.0);
       }
     }
@@ -646,55 +853,49 @@ ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
   truth->n_figures = n;
   truth->brightness = brightness_at(p, t);
 
+  const Scenery scenery = scenery_at(p, t);
+  if (scenery.band) {
+    double ul = 0, vl = 0, ur = 0, vr = 0;
+    project(left, Vec3{0.0, kBandY, kBandDepth}, ul, vl);
+    project(right, Vec3{0.0, kBandY, kBandDepth}, ur, vr);
+    truth->band_disparity = ul - ur;
+  }
+  // Each figure's extent in each view (ignoring the frame), to tell which
+  // are occluded: {u0, u1, v0, v1} per view.
+  double extent[RELDISP_SCENE_MAX_FIGURES][2][4];
   for (int i = 0; i < n; i++) {
     const Figure &f = figures[i];
-    // The silhouette's outline, sampled: its extreme points in the left view.
-    std::vector<std::array<double, 2>> outline;
-    for (int k = 0; k < 48; k++) {
-      const double a = 2 * kPi * k / 48;
-      outline.push_back(
-          {kHeadRadius * std::cos(a), kHeadY + kHeadRadius * std::sin(a)});
-    }
-    for (int side = 0; side < 2; side++) {
-      double ax, ay, bx, by;
-      arm_ends(f, side, ax, ay, bx, by);
-      for (int k = 0; k < 48; k++) {
-        const double a = 2 * kPi * k / 48;
-        outline.push_back(
-            {ax + kArmRadius * std::cos(a), ay + kArmRadius * std::sin(a)});
-        outline.push_back(
-            {bx + kArmRadius * std::cos(a), by + kArmRadius * std::sin(a)});
-      }
-    }
-    // Straight edges are sampled along their length: a silhouette cut by
-    // the frame edge has its extreme where the edge leaves the picture.
-    auto edge = [&](double s0, double y0, double s1, double y1) {
-      for (int k = 0; k <= 32; k++)
-        outline.push_back({s0 + (s1 - s0) * k / 32, y0 + (y1 - y0) * k / 32});
-    };
-    for (double s : {-kTorsoHalfWidth, kTorsoHalfWidth}) edge(s, 0.85, s, 1.45);
-    for (double s : {-0.14, 0.14}) edge(s, 0.0, s, 0.86);
-    for (int side = 0; side < 2; side++) {
-      double ax, ay, bx, by;
-      arm_ends(f, side, ax, ay, bx, by);
-      const double len = std::hypot(bx - ax, by - ay);
-      const double nx = -(by - ay) / len * kArmRadius;
-      const double ny = (bx - ax) / len * kArmRadius;
-      edge(ax + nx, ay + ny, bx + nx, by + ny);
-      edge(ax - nx, ay - ny, bx - nx, by - ny);
-    }
-
+    const std::vector<Vec3> outline = outline_of(f, scenery.floor);
     ReldispFigureTruth &ft = truth->figures[i];
+    ft.id = i + 1;
+    ft.within_both_views = 1;
     double best_min = std::numeric_limits<double>::infinity();
     double best_max = -best_min;
-    for (const auto &pt : outline) {
-      const Vec3 w = figure_point(f, pt[0], pt[1]);
+    for (int c = 0; c < 2; c++) {
+      extent[i][c][0] = extent[i][c][2] = best_min;
+      extent[i][c][1] = extent[i][c][3] = best_max;
+    }
+    for (const Vec3 &w : outline) {
       double ul, vl, ur, vr;
-      if (!project(left, w, ul, vl) || !project(right, w, ur, vr)) continue;
+      if (!project(left, w, ul, vl) || !project(right, w, ur, vr)) {
+        ft.within_both_views = 0;
+        continue;
+      }
       // Only what the left camera's picture shows counts, and which point is
       // extreme there: through its lens.
-      double seen_u = ul, seen_v = vl;
-      reldisp::distort_point(left.lens, seen_u, seen_v);
+      double seen[2][2] = {{ul, vl}, {ur, vr}};
+      reldisp::distort_point(left.lens, seen[0][0], seen[0][1]);
+      reldisp::distort_point(right.lens, seen[1][0], seen[1][1]);
+      for (int c = 0; c < 2; c++) {
+        const double u = seen[c][0], v = seen[c][1];
+        if ((u < 0 || u > width) && v >= 0 && v <= height)
+          ft.within_both_views = 0;
+        extent[i][c][0] = std::min(extent[i][c][0], u);
+        extent[i][c][1] = std::max(extent[i][c][1], u);
+        extent[i][c][2] = std::min(extent[i][c][2], v);
+        extent[i][c][3] = std::max(extent[i][c][3], v);
+      }
+      const double seen_u = seen[0][0], seen_v = seen[0][1];
       if (seen_v < 0 || seen_v > height || seen_u < 0 || seen_u > width)
         continue;
       if (seen_u < best_min) {
@@ -719,6 +920,18 @@ ReldispStatus reldisp_scene_truth(ReldispScene *scene, double t, int width,
     ft.depth = f.z;
     ft.disparity = ul - ur;
   }
+  // Occluded: a nearer figure's extent overlaps this one's in either view
+  // (within a pixel).
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      if (j == i || figures[j].z >= figures[i].z) continue;
+      for (int c = 0; c < 2; c++) {
+        const double *a = extent[i][c], *b = extent[j][c];
+        if (a[0] < b[1] + 1 && b[0] < a[1] + 1 && a[2] < b[3] + 1 &&
+            b[2] < a[3] + 1)
+          truth->figures[i].occluded = 1;
+      }
+    }
   return RELDISP_OK;
 }
 

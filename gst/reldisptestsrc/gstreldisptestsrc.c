@@ -23,8 +23,11 @@
  * for the first figure `depth`, `leftmost-depth`, `rightmost-depth` (metres)
  * and `disparity`, `leftmost-disparity`, `rightmost-disparity` (px, left
  * view x minus right view x of the figure's centre and of its left-most and
- * right-most points), and `figures`, a list of structures "figure" with the
- * same fields for every figure.
+ * right-most points), `band-disparity` (px, of the crowd's tape; 0
+ * without one), and `figures`, a list of structures "figure" with the same
+ * fields for every figure plus `id` (gint, the figure's own number, 1 up),
+ * `within-both-views` (gboolean: left to right, it lies wholly in both
+ * views) and `occluded` (gboolean: a nearer figure overlaps it in a view).
  *
  * ## Example launch lines
  * |[
@@ -164,6 +167,9 @@ gst_reldisp_test_src_scenario_get_type (void)
     {RELDISP_SCENARIO_STILL,
           "One figure standing still at the stand distance (nothing moves)",
         "still"},
+    {RELDISP_SCENARIO_CROWD,
+          "Six figures at 1.5 to 8 m walking in different directions, with "
+          "shadows and a fluttering tape", "crowd"},
     {0, NULL, NULL}
   };
 
@@ -779,7 +785,8 @@ truth_structure (const ReldispSceneTruth * truth, GstClockTime timestamp)
   GstStructure *s = gst_structure_new ("reldisp-truth",
       "timestamp", G_TYPE_UINT64, timestamp,
       "brightness", G_TYPE_DOUBLE, truth->brightness,
-      "n-figures", G_TYPE_INT, truth->n_figures, NULL);
+      "n-figures", G_TYPE_INT, truth->n_figures,
+      "band-disparity", G_TYPE_DOUBLE, truth->band_disparity, NULL);
   GValue list = G_VALUE_INIT;
   gint i;
 
@@ -793,7 +800,10 @@ truth_structure (const ReldispSceneTruth * truth, GstClockTime timestamp)
         "leftmost-disparity", G_TYPE_DOUBLE, f->leftmost_disparity,
         "rightmost-disparity", G_TYPE_DOUBLE, f->rightmost_disparity,
         "leftmost-depth", G_TYPE_DOUBLE, f->leftmost_depth,
-        "rightmost-depth", G_TYPE_DOUBLE, f->rightmost_depth, NULL);
+        "rightmost-depth", G_TYPE_DOUBLE, f->rightmost_depth,
+        "id", G_TYPE_INT, f->id,
+        "within-both-views", G_TYPE_BOOLEAN, f->within_both_views,
+        "occluded", G_TYPE_BOOLEAN, f->occluded, NULL);
 
     if (i == 0) {
       gst_structure_set (s,

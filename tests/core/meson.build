@@ -18,6 +18,9 @@ core_suites = {
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity',
   ]],
+  'crowd' : ['test-crowd.cpp', 600, [
+    'no-gross-errors', 'truth',
+  ]],
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
     'unpaired-frame-offered-again',
@@ -46,3 +49,8 @@ foreach prefix, spec : core_suites
     )
   endforeach
 endforeach
+
+# The crowd scenario measured, printed (docs/limitations.md).
+executable('crowd-report', files('crowd-report.cpp'),
+  dependencies : [reldisp_core_dep, glib_dep],
+)

@@ -91,27 +91,6 @@ ReldispParams analyzer_params() {
   return p;
 }
 
-// The object whose left-view box covers most of the figure's columns, or
-// null.
-const ReldispObject *object_of(const ReldispResult &r,
-                               const ReldispFigureTruth &f) {
-  const double a = f.leftmost_x[RELDISP_CAMERA_LEFT];
-  const double b = f.rightmost_x[RELDISP_CAMERA_LEFT];
-  const ReldispObject *best = nullptr;
-  double best_overlap = 0.0;
-  for (uint32_t k = 0; k < r.n_objects; k++) {
-    const ReldispObject &o = r.objects[k];
-    const double overlap = std::min(b, o.left.x1) - std::max(a, o.left.x0);
-    // Most of the object must be this figure, not the other one.
-    if (overlap < 0.6 * (o.left.x1 - o.left.x0)) continue;
-    if (overlap > best_overlap) {
-      best_overlap = overlap;
-      best = &o;
-    }
-  }
-  return best;
-}
-
 uint32_t majority_id(const std::vector<uint32_t> &ids) {
   std::map<uint32_t, int> count;
   for (uint32_t id : ids) count[id]++;

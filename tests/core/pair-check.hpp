@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// Every extremity pair of a run checked against what the scene shows at
+// its column, and each figure in view checked for an object standing for
+// it.
+
+#pragma once
+
+#include <glib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "reldisp-core.h"
+#include "reldisp-scene.h"
+#include "scene-truth.hpp"
+
+namespace pair_check {
+
+constexpr int kWidth = 640;
+constexpr int kHeight = 480;
+constexpr double kFps = 30.0;
+
+// A figure moves up to this far between a frame and its reference, and
+// an extremity may come from either: columns this far off a figure's
+// span still belong to it.
+constexpr double kColumnMargin = 12.0;
+
+// The least |d - truth| over what moves at left-view column x: the figures
+// whose span holds x (their centre and extremity disparities; the shadow's
+// depth is in the extremities) and the tape.  Infinite when nothing is
+// there: an object that is not there.
+inline double pair_error_at(const ReldispSceneTruth &t, double x, double d) {
+  double best = INFINITY;
+  for (int k = 0; k < t.n_figures; k++) {
+    const ReldispFigureTruth &f = t.figures[k];
+    if (x < f.leftmost_x[RELDISP_CAMERA_LEFT] - kColumnMargin ||
+        x > f.rightmost_x[RELDISP_CAMERA_LEFT] + kColumnMargin)
+      continue;
+    for (double truth :
+         {f.disparity, f.leftmost_disparity, f.rightmost_disparity})
+      best = std::min(best, std::fabs(d - truth));
+  }
+  if (t.band_disparity > 0.0)
+    best = std::min(best, std::fabs(d - t.band_disparity));
+  return best;
+}
+
+// A pair may come from the frame or from its reference: it is as right as
+// it is for either instant.
+inline double pair_error(const ReldispSceneTruth *t, double x, double d) {
+  return std::min(pair_error_at(t[0], x, d), pair_error_at(t[1], x, d));
+}
+
+struct Tally {
+  int frames = 0;
+  int pairs = 0;
+  int off_1px = 0;
+  int off_5px = 0;
+  // Per figure: frames it was wholly in both views and not occluded, and
+  // of those the frames a valid object stood for it.
+  int visible[RELDISP_SCENE_MAX_FIGURES] = {};
+  int measured[RELDISP_SCENE_MAX_FIGURES] = {};
+  int valid_objects = 0;
+  double objects_per_frame() const {
+    return frames ? static_cast<double>(valid_objects) / frames : 0.0;
+  }
+
+  void count(double error) {
+    pairs++;
+    off_1px += error > 1.0;
+    off_5px += error > 5.0;
+  }
+};
+
+inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
+                        Tally &tally) {
+  const ReldispSceneTruth &t = truths[0];
+  tally.frames++;
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    const ReldispObject &o = r.objects[k];
+    if (!o.valid) continue;
+    tally.valid_objects++;
+    if (o.leftmost_valid)
+      tally.count(pair_error(truths, o.left.x0, o.leftmost_disparity));
+    if (o.rightmost_valid)
+      tally.count(pair_error(truths, o.left.x1, o.rightmost_disparity));
+  }
+  for (int k = 0; k < t.n_figures; k++) {
+    const ReldispFigureTruth &f = t.figures[k];
+    if (!f.within_both_views || f.occluded) continue;
+    tally.visible[k]++;
+    const ReldispObject *o = object_of(r, f);
+    tally.measured[k] += o && o->valid;
+  }
+}
+
+inline Tally play(ReldispScenario scenario, double seconds) {
+  ReldispSceneParams sp;
+  reldisp_scene_params_init_defaults(&sp);
+  sp.scenario = scenario;
+  sp.noise = 1.0;
+  ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
+  g_assert_nonnull(scene);
+  ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  g_assert_nonnull(analyzer);
+  std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+  Tally tally;
+  ReldispSceneTruth truths[2] = {};
+  const int n = static_cast<int>(seconds * kFps);
+  for (int i = 0; i < n; i++) {
+    const double t = i / kFps;
+    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, kWidth,
+                                         kHeight, l.data(), kWidth, nullptr, 0),
+                    ==, RELDISP_OK);
+    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t, kWidth,
+                                         kHeight, r.data(), kWidth, nullptr, 0),
+                    ==, RELDISP_OK);
+    const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
+    const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
+    ReldispResult result;
+    g_assert_cmpint(
+        reldisp_analyzer_process(analyzer, &pl, &pr,
+                                 static_cast<int64_t>(t * 1e9 + 0.5), &result),
+        ==, RELDISP_OK);
+    // This frame's truth and its reference's.
+    truths[1] = truths[0];
+    g_assert_cmpint(reldisp_scene_truth(scene, t, kWidth, kHeight, &truths[0]),
+                    ==, RELDISP_OK);
+    if (result.state == RELDISP_FRAME_ANALYSED)
+      tally_frame(result, truths, tally);
+  }
+  reldisp_analyzer_free(analyzer);
+  reldisp_scene_free(scene);
+  return tally;
+}
+
+}  // namespace pair_check
