@@ -105,25 +105,15 @@ inline Tally play(ReldispScenario scenario, double seconds) {
   g_assert_nonnull(scene);
   ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
   g_assert_nonnull(analyzer);
-  std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+  RenderedPair views(kWidth, kHeight);
   Tally tally;
   ReldispSceneTruth truths[2] = {};
   const int n = static_cast<int>(seconds * kFps);
   for (int i = 0; i < n; i++) {
     const double t = i / kFps;
-    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, kWidth,
-                                         kHeight, l.data(), kWidth, nullptr, 0),
-                    ==, RELDISP_OK);
-    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t, kWidth,
-                                         kHeight, r.data(), kWidth, nullptr, 0),
-                    ==, RELDISP_OK);
-    const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
-    const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
     ReldispResult result;
-    g_assert_cmpint(
-        reldisp_analyzer_process(analyzer, &pl, &pr,
-                                 static_cast<int64_t>(t * 1e9 + 0.5), &result),
-        ==, RELDISP_OK);
+    views.analyse(scene, analyzer, t, static_cast<int64_t>(t * 1e9 + 0.5),
+                  result);
     // This frame's truth and its reference's.
     truths[1] = truths[0];
     g_assert_cmpint(reldisp_scene_truth(scene, t, kWidth, kHeight, &truths[0]),

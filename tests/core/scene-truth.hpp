@@ -7,10 +7,43 @@
 #include <glib.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
+
+// Both views of a scene rendered into packed planes and analysed.
+class RenderedPair {
+ public:
+  RenderedPair(int width, int height)
+      : width_(width),
+        height_(height),
+        left_(static_cast<size_t>(width) * height),
+        right_(static_cast<size_t>(width) * height) {}
+
+  // The views at time t, analysed as the frame at timestamp_ns.
+  void analyse(ReldispScene *scene, ReldispAnalyzer *analyzer, double t,
+               int64_t timestamp_ns, ReldispResult &result) {
+    g_assert_cmpint(
+        reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, width_, height_,
+                             left_.data(), width_, nullptr, 0),
+        ==, RELDISP_OK);
+    g_assert_cmpint(
+        reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t, width_, height_,
+                             right_.data(), width_, nullptr, 0),
+        ==, RELDISP_OK);
+    const ReldispPlane l{left_.data(), width_, height_, width_};
+    const ReldispPlane r{right_.data(), width_, height_, width_};
+    g_assert_cmpint(
+        reldisp_analyzer_process(analyzer, &l, &r, timestamp_ns, &result), ==,
+        RELDISP_OK);
+  }
+
+ private:
+  int width_, height_;
+  std::vector<uint8_t> left_, right_;
+};
 
 // The median of errors, the upper one of an even count (not empty).
 inline double median_error(std::vector<double> errors) {

@@ -44,25 +44,13 @@ class Run {
   ReldispAnalyzer *analyzer() { return analyzer_; }
 
   void play(double seconds) {
-    std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+    RenderedPair views(kWidth, kHeight);
     const int n = static_cast<int>(seconds * kFps);
     for (int i = 0; i < n; i++, frame_++) {
       const double t = frame_ / kFps;
-      g_assert_cmpint(
-          reldisp_scene_render(scene_, RELDISP_CAMERA_LEFT, t, kWidth, kHeight,
-                               l.data(), kWidth, nullptr, 0),
-          ==, RELDISP_OK);
-      g_assert_cmpint(
-          reldisp_scene_render(scene_, RELDISP_CAMERA_RIGHT, t, kWidth, kHeight,
-                               r.data(), kWidth, nullptr, 0),
-          ==, RELDISP_OK);
-      const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
-      const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
       Frame f;
-      g_assert_cmpint(reldisp_analyzer_process(
-                          analyzer_, &pl, &pr,
-                          static_cast<int64_t>(t * 1e9 + 0.5), &f.result),
-                      ==, RELDISP_OK);
+      views.analyse(scene_, analyzer_, t, static_cast<int64_t>(t * 1e9 + 0.5),
+                    f.result);
       g_assert_cmpint(reldisp_scene_truth(scene_, t, kWidth, kHeight, &f.truth),
                       ==, RELDISP_OK);
       if (f.result.state == RELDISP_FRAME_ANALYSED) frames.push_back(f);
@@ -354,20 +342,12 @@ void play_on(ReldispAnalyzer *a, const ReldispSceneParams &scene,
              double seconds) {
   ReldispScene *s = reldisp_scene_new(&scene, nullptr);
   g_assert_nonnull(s);
-  std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+  RenderedPair views(kWidth, kHeight);
   ReldispResult res;
   reldisp_analyzer_reset(a);
   for (int i = 0; i < static_cast<int>(seconds * kFps); i++) {
     const double t = i / kFps;
-    reldisp_scene_render(s, RELDISP_CAMERA_LEFT, t, kWidth, kHeight, l.data(),
-                         kWidth, nullptr, 0);
-    reldisp_scene_render(s, RELDISP_CAMERA_RIGHT, t, kWidth, kHeight, r.data(),
-                         kWidth, nullptr, 0);
-    const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
-    const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
-    g_assert_cmpint(reldisp_analyzer_process(
-                        a, &pl, &pr, static_cast<int64_t>(t * 1e9), &res),
-                    ==, RELDISP_OK);
+    views.analyse(s, a, t, static_cast<int64_t>(t * 1e9), res);
   }
   reldisp_scene_free(s);
 }

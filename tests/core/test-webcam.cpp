@@ -41,22 +41,12 @@ LensErrors play_through_lens(const ReldispParams &params) {
   ReldispAnalyzer *analyzer = reldisp_analyzer_new(&params, nullptr);
   g_assert_nonnull(scene);
   g_assert_nonnull(analyzer);
-  std::vector<uint8_t> l(kWidth * kHeight), r(kWidth * kHeight);
+  RenderedPair views(kWidth, kHeight);
   std::vector<double> errors;
   for (int i = 0; i < 150; i++) {
     const double t = i / kFps;
-    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, kWidth,
-                                         kHeight, l.data(), kWidth, nullptr, 0),
-                    ==, RELDISP_OK);
-    g_assert_cmpint(reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t, kWidth,
-                                         kHeight, r.data(), kWidth, nullptr, 0),
-                    ==, RELDISP_OK);
-    const ReldispPlane pl{l.data(), kWidth, kHeight, kWidth};
-    const ReldispPlane pr{r.data(), kWidth, kHeight, kWidth};
     ReldispResult result;
-    g_assert_cmpint(reldisp_analyzer_process(analyzer, &pl, &pr,
-                                             std::llround(t * 1e9), &result),
-                    ==, RELDISP_OK);
+    views.analyse(scene, analyzer, t, std::llround(t * 1e9), result);
     if (result.n_objects == 0 || !result.objects[0].valid) continue;
     const ReldispObject &o = result.objects[0];
     // The left view's box, through the lens: within the middle three
