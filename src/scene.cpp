@@ -374,9 +374,9 @@ struct PixelBox {
   int x0, y0, x1, y1;
 };
 
-// The image box of world points, widened by a pixel each way for
-// rounding, into box (which starts empty or holds earlier points); false
-// when a point is behind the camera.
+// The image box of world points: add() takes one in (false when it is
+// behind the camera), pixels() gives the box a pixel wider each way for
+// rounding.
 struct ImageBounds {
   double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
   bool add(const Camera &cam, const Vec3 &w) {
@@ -401,19 +401,15 @@ struct ImageBounds {
   }
 };
 
-// The floor rectangle holding a figure's shadow, sampled along its edges.
+// Points along the edge of a figure's shadow: where the floor stops
+// darkening, so they bound the shadow's pixels and hold its extremities.
 template <typename Visit>
-void shadow_outline(const Figure &f, int samples, Visit visit) {
-  const double x0 = f.x + kShadowOffsetX - kShadowRadiusX;
-  const double x1 = f.x + kShadowOffsetX + kShadowRadiusX;
-  const double z0 = f.z + kShadowOffsetZ - kShadowRadiusZ;
-  const double z1 = f.z + kShadowOffsetZ + kShadowRadiusZ;
-  for (int k = 0; k <= samples; k++) {
-    const double a = static_cast<double>(k) / samples;
-    visit(Vec3{x0 + (x1 - x0) * a, 0.0, z0});
-    visit(Vec3{x0 + (x1 - x0) * a, 0.0, z1});
-    visit(Vec3{x0, 0.0, z0 + (z1 - z0) * a});
-    visit(Vec3{x1, 0.0, z0 + (z1 - z0) * a});
+void shadow_edge(const Figure &f, Visit visit) {
+  constexpr int kSamples = 96;
+  for (int k = 0; k < kSamples; k++) {
+    const double a = 2 * kPi * k / kSamples;
+    visit(Vec3{f.x + kShadowOffsetX + kShadowRadiusX * std::cos(a), 0.0,
+               f.z + kShadowOffsetZ + kShadowRadiusZ * std::sin(a)});
   }
 }
 
@@ -451,9 +447,7 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, bool shadow,
     for (const auto &pt : points)
       in_front &= b.add(cam, figure_point(f, pt[0], pt[1]));
   }
-  if (shadow)
-    shadow_outline(f, samples,
-                   [&](const Vec3 &w) { in_front &= b.add(cam, w); });
+  if (shadow) shadow_edge(f, [&](const Vec3 &w) { in_front &= b.add(cam, w); });
   if (!in_front) return {0, 0, width, height};
   return b.pixels(width, height);
 }
@@ -533,10 +527,10 @@ Sample cast(const _ReldispScene &scene, const Scenery &scenery,
   const double k_floor = dir.y < -1e-9 ? -o.y / dir.y : -1.0;
   const bool on_floor = scenery.floor && k_floor > 0 &&
                         o.z + k_floor * dir.z < scenery.wall_depth;
+  const double fx = o.x + k_floor * dir.x, fz = o.z + k_floor * dir.z;
   if (!std::isnan(wall)) {
     hit.value = wall;
   } else if (on_floor) {
-    const double fx = o.x + k_floor * dir.x, fz = o.z + k_floor * dir.z;
     hit.value = scene.wall.at((fx + 4.0) * 160 + 517, fz * 160);
   } else {
     const double k = (scenery.wall_depth - o.z) / dir.z;
@@ -544,7 +538,6 @@ Sample cast(const _ReldispScene &scene, const Scenery &scenery,
     hit.value = scene.wall.at((wx + 4.0) * 128, (wy + 1.0) * 128);
   }
   if (on_floor) {
-    const double fx = o.x + k_floor * dir.x, fz = o.z + k_floor * dir.z;
     for (int i = 0; i < n; i++) {
       if (!(candidates >> i & 1u)) continue;
       const Figure &f = figures[i].figure;
@@ -658,16 +651,9 @@ std::vector<Vec3> outline_of(const Figure &f, bool shadow) {
     edge(ax - nx, ay - ny, bx - nx, by - ny);
   }
   std::vector<Vec3> points;
-  points.reserve(outline.size() + (shadow ? 96 : 0));
   for (const auto &pt : outline)
     points.push_back(figure_point(f, pt[0], pt[1]));
-  if (shadow)
-    for (int k = 0; k < 96; k++) {
-      const double a = 2 * kPi * k / 96;
-      points.push_back({f.x + kShadowOffsetX + kShadowRadiusX * std::cos(a),
-                        0.0,
-                        f.z + kShadowOffsetZ + kShadowRadiusZ * std::sin(a)});
-    }
+  if (shadow) shadow_edge(f, [&](const Vec3 &w) { points.push_back(w); });
   return points;
 }
 
