@@ -95,25 +95,26 @@ constexpr double kMinimumQuality = 0.02;
 // correlates well above it, even through compression and a softer lens).
 constexpr double kMinimumAgreement = 0.3;
 
-// An extremity pair whose two frame differences correlate less than this
-// at its disparity, or best more than this many px from it, is not one
-// edge seen twice.
+// An extremity pair whose pictures at the extremity correlate less than
+// this at its disparity, or best more than this many px from it, is not
+// one edge seen twice.
 constexpr double kMinimumExtremityAgreement = 0.5;
 constexpr int kExtremityShiftSlack = 1;
 // An object's two extremity pairs agree within this many px or this
 // fraction of their disparity (a walker's hands and shoulders stay within
-// 8 %); beyond, one of them is another thing's.
+// 8 %); beyond, one of them is another thing's.  Within kPairsSamePixels
+// they confirm each other.
 constexpr double kPairsAgreePixels = 2.0;
+constexpr double kPairsAgreeFraction = 0.12;
 constexpr double kPairsSamePixels = 1.0;
 // What a pair's evidence is taken to be where the pictures could not be
-// compared (too flat, too near a border), and the share of the confidence
-// an object keeps with one valid pair of its two.
+// compared (too flat, too near a border), and for a pair the pictures do
+// not confirm that stands all the same (its partner is no better).
 constexpr double kUnknownEvidence = 0.5;
-// ... and of a pair the pictures do not confirm that stands all the same
-// (its partner is no better).
 constexpr double kDoubtedEvidence = 0.2;
+// The share of the confidence an object keeps with one valid pair of its
+// two.
 constexpr double kOnePairConfidence = 0.7;
-constexpr double kPairsAgreeFraction = 0.12;
 
 // Two objects are at the same depth when their disparities agree within
 // this many px or this fraction.

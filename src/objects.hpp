@@ -81,16 +81,16 @@ struct ExposureTimes {
 class ObjectTracker {
  public:
   void reset();
-  // Gives each object of the frame an id, brings its right-camera
-  // extremities to the left camera's instants (the time offset added to
-  // the timestamps' skew), smooths its disparity when smoothing is on (and
-  // the distances from it), then updates the alignment estimates.  Returns
-  // the skew used between the current frames, ns.
   // The right camera's exposure minus the left's (s) that the pairs are
   // corrected for: the timestamps' skew plus the time offset, between the
   // current frames [0] and between the references [1].
   void skews(const ReldispParams &params, const ExposureTimes &times,
              double (&out)[2]) const;
+  // Gives each object of the frame an id, brings its right-camera
+  // extremities to the left camera's instants (the time offset added to
+  // the timestamps' skew), smooths its disparity when smoothing is on (and
+  // the distances from it), then updates the alignment estimates.  Returns
+  // the skew used between the current frames, ns.
   int64_t update(const ReldispParams &params, int width, int64_t timestamp,
                  const ExposureTimes &times, ReldispObject *objects,
                  uint32_t n_objects, ReldispAlignment &alignment);

@@ -37,10 +37,11 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
                           double disparity, double vertical_offset);
 
 // Whether an extremity pair is one edge of one mover seen twice: the two
-// cameras' frame differences in a band at the extremity (side 0: the
-// left-most, the band reaching inwards to the right; 1: the right-most)
-// compared at the pair's own disparity, the best within
-// kExtremitySearch px.  Rows y0..y1 are the left camera's.
+// cameras' pictures in a band at the extremity (side 0: the left-most, the
+// band reaching inwards to the right; 1: the right-most), both current
+// frames and both references tried (StereoViews::motion), compared at the
+// pair's own disparity, the best within kExtremitySearch px.  Rows y0..y1
+// are the left camera's.
 constexpr int kExtremitySearch = 3;
 Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double right_x, double y0, double y1,

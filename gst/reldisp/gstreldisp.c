@@ -64,8 +64,8 @@
  * - `objects` (GstValueList of GstStructure "object"): every object seen by
  *   both cameras, nearest valid first, each with `id`, `age`, `valid`,
  *   `disparity`, `raw-disparity`, `confidence`, the extremity fields,
- *   `relative-distance`,
- *   `distance` (when known), `vertical-offset`, `left-box` and `right-box`
+ *   `relative-distance`, `distance` (when known), `vertical-offset`,
+ *   `left-box` and `right-box`
  * - `left-unmatched`, `right-unmatched` (guint): moving regions of one
  *   camera that nothing in the other matched
  * - `vertical-offset-estimate`, `far-disparity` (gdouble): running
