@@ -137,6 +137,14 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
   const int m = merge_blocks;
   const int nw = (bx + 63) / 64;
   const size_t grid_words = static_cast<size_t>(by) * nw;
+  // Grown by m each, blocks 2m + 1 apart touch.
+  has_bands_ =
+      !single_region && bands_.find(moving_bits_.data(), bx, by, nw, 2 * m + 1);
+  if (has_bands_) {
+    mover_bits_.resize(grid_words);
+    for (size_t k = 0; k < grid_words; k++)
+      mover_bits_[k] = moving_bits_[k] & ~bands_.bands()[k];
+  }
   const uint64_t last_word_mask =
       bx % 64 ? (uint64_t{1} << (bx % 64)) - 1 : ~uint64_t{0};
   shift_scratch_.resize(nw);
@@ -147,7 +155,7 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
       std::fill(bits, bits + nw, 0);
       continue;
     }
-    for (int i = 0; i < nw; i++) bits[i] = moving_row(y)[i];
+    for (int i = 0; i < nw; i++) bits[i] = mover_row(y)[i];
     // Dilation by m as dilations by growing steps: radius r and step
     // s <= r + 1 give radius r + s with no gap.
     for (int r = 0; r < m;) {
@@ -211,7 +219,7 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
     const int r = root(static_cast<int>(i));
     const Run &run = runs_[i];
     // The run's moving blocks; a run grown from the rows around it has none.
-    const uint64_t *moving = moving_row(run.y);
+    const uint64_t *moving = mover_row(run.y);
     const int first = std::min(run.x1, next_bit(moving, nw, run.x0, true));
     const int last = first < run.x1 ? last_bit_before(moving, run.x1) : -1;
     const BlockComponent piece =
@@ -275,6 +283,27 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
   for (size_t i = 0; i < runs_.size(); i++)
     run_component_[i] = final_of(component_of[runs_[i].parent]);
   components_.resize(kept);
+  if (has_bands_) add_band_component();
+}
+
+void BlockGrid::add_band_component() {
+  const int nw = block_words_;
+  const int label = static_cast<int>(components_.size());
+  BlockComponent band{blocks_x_, blocks_y_, 0, 0, blocks_x_, blocks_y_, 0, 0};
+  band.band = true;
+  for (int y = 0; y < blocks_y_; y++) {
+    const uint64_t *bits = bands_.bands().data() + static_cast<size_t>(y) * nw;
+    int x = next_bit(bits, nw, 0, true);
+    while (x < blocks_x_) {
+      const int end = std::min(blocks_x_, next_bit(bits, nw, x, false));
+      const int index = static_cast<int>(runs_.size());
+      runs_.push_back({y, x, end, index});
+      run_component_.push_back(label);
+      band.take_in({x, y, end, y + 1, x, y, end, y + 1});
+      x = end < blocks_x_ ? next_bit(bits, nw, end, true) : blocks_x_;
+    }
+  }
+  components_.push_back(band);
 }
 
 void BlockGrid::label_blocks(std::vector<uint16_t> &labels) const {
@@ -369,7 +398,7 @@ void BlockGrid::moving_block_areas(int label, const int (*rects)[4],
   for (size_t i = 0; i < runs_.size(); i++) {
     const Run &run = runs_[i];
     if (run_component_[i] != label) continue;
-    const uint64_t *moving = moving_row(run.y);
+    const uint64_t *moving = mover_row(run.y);
     for (int k = 0; k < n_rects; k++) {
       const BlockSpan &s = spans[k];
       if (s.x0 >= s.x1) continue;

@@ -13,6 +13,7 @@
 
 #include "frame-pair.hpp"
 #include "motion-kernels.hpp"
+#include "thin-bands.hpp"
 
 namespace reldisp {
 
@@ -23,10 +24,13 @@ constexpr int kBlockSize = 4;
 constexpr uint16_t kNoLabel = 0xffff;
 
 // A connected set of grown moving blocks: its box in blocks, [x0, x1) x
-// [y0, y1), and the box of the moving blocks themselves inside it.
+// [y0, y1), and the box of the moving blocks themselves inside it.  A band
+// (ThinBands) is a component of its own blocks, not grown, and is not a
+// mover to measure: it only keeps its pixels out of the movers' boxes.
 struct BlockComponent {
   int x0, y0, x1, y1;
   int active_x0, active_y0, active_x1, active_y1;
+  bool band = false;
   void take_in(const BlockComponent &o);
 };
 
@@ -41,7 +45,9 @@ class BlockGrid {
 
   // Grows the moving blocks by merge_blocks (joining the parts of one
   // mover), and makes the connected components of what is grown; those
-  // sharing columns are one.  With single_region everything is one.
+  // sharing columns are one.  Bands crossing the picture are set apart
+  // first, so that they join nothing, and come last as one band
+  // component.  With single_region everything is one.
   void find_components(int merge_blocks, bool single_region);
 
   const std::vector<BlockComponent> &components() const { return components_; }
@@ -68,6 +74,13 @@ class BlockGrid {
   const uint64_t *moving_row(int by) const {
     return moving_bits_.data() + static_cast<size_t>(by) * block_words_;
   }
+  // The moving blocks of the movers: all but the bands'.
+  const uint64_t *mover_row(int by) const {
+    return (has_bands_ ? mover_bits_.data() : moving_bits_.data()) +
+           static_cast<size_t>(by) * block_words_;
+  }
+  // The band blocks as runs of a component of their own, after the others.
+  void add_band_component();
 
   const kernels::Table &kernels_ = kernels::best_kernels();
   int blocks_x_ = 0;
@@ -76,6 +89,9 @@ class BlockGrid {
   // The moving blocks as bits, 64 to a word, a row of blocks at a time.
   std::vector<uint64_t> moving_bits_;
   std::vector<uint8_t> row_moves_;  // per block row: any block moves
+  ThinBands bands_;
+  bool has_bands_ = false;
+  std::vector<uint64_t> mover_bits_;  // moving_bits_ less the bands
   // The moving blocks grown along rows and columns; scratch for the
   // growing.
   std::vector<uint64_t> row_bits_;

@@ -262,6 +262,7 @@ void CameraMotion::analyse(const ReldispPlane &frame,
   regions.clear();
   for (int i : order_) {
     if (regions.size() >= static_cast<size_t>(kMaxRegions)) break;
+    if (components[i].band) continue;
     ReldispRegion region;
     if (profiler_.measure(input, boxes_[i], std::min<int>(i, kNoLabel - 1),
                           settings, mask, mask_stride, region))

@@ -182,6 +182,26 @@ ReldispRegion union_of(const ReldispRegion *regions, int first, int n) {
   return region_union(regions + first, static_cast<size_t>(n));
 }
 
+// Whether what a border cuts off in one view can be one thing with what
+// the other view shows whole.  In front of parallel cameras a mover lies
+// further right in the left view, so a view that cuts it off at the
+// border the other camera sees past (the left view's right border, the
+// right view's left one) shows no more of it than the other view (within
+// allowed px).  The other way round nothing is asked: beyond its outer
+// border a view sees what the other camera cannot, and a region there may
+// hold more than the mover.
+bool clipped_views_agree(const ReldispRegion &l, const ReldispRegion &r,
+                         double allowed) {
+  const double lw = l.x1 - l.x0, rw = r.x1 - r.x0;
+  const bool left_cut = l.right_at_border && !r.right_at_border &&
+                        !l.left_at_border && !r.left_at_border;
+  const bool right_cut = r.left_at_border && !l.left_at_border &&
+                         !l.right_at_border && !r.right_at_border;
+  if ((left_cut && rw < lw - allowed) || (right_cut && lw < rw - allowed))
+    return false;
+  return true;
+}
+
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
 double pair_gain(const ReldispParams &params, double max_disparity,
                  const ReldispRegion &l, const ReldispRegion &r,
@@ -197,21 +217,23 @@ double pair_gain(const ReldispParams &params, double max_disparity,
   double cost = (std::fabs(l.y0 - ry0) + std::fabs(l.y1 - ry1)) / shorter;
   const bool clipped = l.left_at_border || l.right_at_border ||
                        r.left_at_border || r.right_at_border;
+  // The same thing is about as wide in both views: its left-most and
+  // right-most disparities differ only by its depth extent, a fraction of
+  // its distance and so of its disparity.
+  const double lw = l.x1 - l.x0, rw = r.x1 - r.x0;
+  const double wider = std::max(1.0, std::max(lw, rw));
+  // Never more than a fraction of the object's own width: a speck 20 px
+  // wide is not 20 px deeper on one side.
+  const double allowed =
+      std::min(std::max(kWidthSlackPixels, kDepthExtent * std::fabs(d)) +
+                   (kWidthSlack + kSkewWidthRate * skew) * wider,
+               kWidthSlackPixels + kLargestWidthChange * wider);
   if (!clipped) {
-    // The same thing is about as wide in both views: its left-most and
-    // right-most disparities differ only by its depth extent, a fraction of
-    // its distance and so of its disparity.
-    const double lw = l.x1 - l.x0, rw = r.x1 - r.x0;
-    const double wider = std::max(1.0, std::max(lw, rw));
     const double difference = std::fabs(lw - rw);
-    // Never more than a fraction of the object's own width: a speck 20 px
-    // wide is not 20 px deeper on one side.
-    const double allowed =
-        std::min(std::max(kWidthSlackPixels, kDepthExtent * std::fabs(d)) +
-                     (kWidthSlack + kSkewWidthRate * skew) * wider,
-                 kWidthSlackPixels + kLargestWidthChange * wider);
     if (difference > allowed) return 0.0;
     cost += difference / allowed;
+  } else if (!clipped_views_agree(l, r, allowed)) {
+    return 0.0;
   }
   double quality = 1.0 - 0.5 * std::min(cost, 1.5);
   // The pictures, where the pair says where to compare them: at an

@@ -7,7 +7,9 @@
 // in each repetition so that their ratios hold on a noisy machine.
 //
 // A fourth line times the core on the first pair repeated (nothing moving),
-// the least it costs.  --only-core times nothing else, for a profiler.
+// the least it costs; a fifth with the frames copied into the core; a sixth
+// on 16 frames of reldisptestsrc's crowd scenario (six figures, a tape).
+// --only-core times nothing else, for a profiler.
 //
 //   bench-core [--reps N] [--pairs N] [--only-core] [--size WxH]
 
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include "reldisp-core.h"
+#include "reldisp-scene.h"
 #include "synthetic-stereo.hpp"
 
 namespace {
@@ -53,6 +56,31 @@ Sequence render_sequence(int width, int height, int frames) {
     s.left.push_back(std::move(l));
     s.right.push_back(std::move(r));
   }
+  return s;
+}
+
+// The crowd scenario (reldisptestsrc's): six figures, a tape, shadows.
+Sequence render_crowd(int width, int height, int frames) {
+  Sequence s{width, height, {}, {}};
+  ReldispSceneParams params;
+  reldisp_scene_params_init_defaults(&params);
+  params.scenario = RELDISP_SCENARIO_CROWD;
+  ReldispScene *scene = reldisp_scene_new(&params, nullptr);
+  if (!scene) {
+    std::fprintf(stderr, "bench-core: the crowd scene failed\n");
+    std::exit(1);
+  }
+  for (int i = 0; i < frames; i++) {
+    synthetic::Image l(width, height), r(width, height);
+    const double t = 4.0 + i / 30.0;
+    reldisp_scene_render(scene, RELDISP_CAMERA_LEFT, t, width, height,
+                         l.pixels.data(), l.stride, nullptr, 0);
+    reldisp_scene_render(scene, RELDISP_CAMERA_RIGHT, t, width, height,
+                         r.pixels.data(), r.stride, nullptr, 0);
+    s.left.push_back(std::move(l));
+    s.right.push_back(std::move(r));
+  }
+  reldisp_scene_free(scene);
   return s;
 }
 
@@ -97,6 +125,7 @@ struct Figures {
 void run_size(int width, int height, int reps, int pairs, bool only_core) {
   const int frames = 16;
   const Sequence seq = render_sequence(width, height, frames);
+  const Sequence crowd = render_crowd(width, height, frames);
   Naive naive;
   std::vector<uint8_t> copy_left(static_cast<size_t>(width) * height);
   std::vector<uint8_t> copy_right(copy_left.size());
@@ -130,6 +159,13 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
     process(copied, seq.left[i % frames], seq.right[i % frames]);
   };
   auto still = [&](int) { process(still_kept, seq.left[0], seq.right[0]); };
+  // The crowd loops back to its first frame: one jump in sixteen.
+  Timed crowd_kept{reldisp_analyzer_new(nullptr, nullptr), 0};
+  reldisp_analyzer_set_frame_keeping(crowd_kept.analyzer,
+                                     RELDISP_FRAMES_KEPT_BY_CALLER);
+  auto crowded = [&](int i) {
+    process(crowd_kept, crowd.left[i % frames], crowd.right[i % frames]);
+  };
   auto opencv = [&](int i) {
     naive.camera(seq.left[(i + frames - 1) % frames], seq.left[i % frames]);
     naive.camera(seq.right[(i + frames - 1) % frames], seq.right[i % frames]);
@@ -146,10 +182,11 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
                                   {"naive OpenCV composition", {}},
                                   {"memcpy of both frames (floor)", {}},
                                   {"reldisp core, nothing moving", {}},
-                                  {"reldisp core, frames copied", {}}};
-  const std::function<void(int)> methods[] = {core, opencv, floor, still,
-                                              copying};
-  const size_t n_methods = only_core ? 1 : 5;
+                                  {"reldisp core, frames copied", {}},
+                                  {"reldisp core, crowd scenario", {}}};
+  const std::function<void(int)> methods[] = {core,  opencv,  floor,
+                                              still, copying, crowded};
+  const size_t n_methods = only_core ? 1 : 6;
   for (int i = 0; i < frames; i++) core(i);  // warm up, allocate
   for (int rep = 0; rep < reps; rep++) {
     for (size_t m = 0; m < n_methods; m++) {
@@ -164,6 +201,7 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
   reldisp_analyzer_free(kept.analyzer);
   reldisp_analyzer_free(still_kept.analyzer);
   reldisp_analyzer_free(copied.analyzer);
+  reldisp_analyzer_free(crowd_kept.analyzer);
   figures.resize(n_methods);
 
   std::printf("\n%dx%d GRAY8, %d repetitions of %d stereo pairs\n", width,
@@ -182,11 +220,12 @@ void run_size(int width, int height, int reps, int pairs, bool only_core) {
   const double m = median(figures[2].per_pair_ms);
   const double still_ms = median(figures[3].per_pair_ms);
   const double copying_ms = median(figures[4].per_pair_ms);
+  const double crowd_ms = median(figures[5].per_pair_ms);
   std::printf(
       "naive / reldisp = %.2fx (target >= 10x); reldisp / memcpy = "
       "%.2fx (target <= 8x); nothing moving / memcpy = %.2fx; frames "
-      "copied: naive / reldisp = %.2fx\n",
-      n / c, c / m, still_ms / m, n / copying_ms);
+      "copied: naive / reldisp = %.2fx; crowd / memcpy = %.2fx\n",
+      n / c, c / m, still_ms / m, n / copying_ms, crowd_ms / m);
   (void)naive.checksum;
 }
 

@@ -2,12 +2,14 @@
 //
 // No gross errors: every extremity pair of the synthetic scenarios checked
 // against what the scene shows at its column; and the crowd scenario's
-// truth (ids, which figures are in view and unoccluded, the tape).
+// truth (ids, which figures are in view and unoccluded, the tape); and a
+// thin band across the picture kept apart from the movers it passes.
 
 #include <glib.h>
 
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "pair-check.hpp"
 #include "reldisp-core.h"
@@ -87,11 +89,92 @@ void test_crowd_truth() {
   g_assert_cmpint(sometimes_hidden, >=, 3);
 }
 
+// Two textured boxes moving right under a thin tape that drops across the
+// whole picture, close enough to them that growing the moving blocks joins
+// all three; drawn at frame 0 or 1, the boxes shifted by disparity (px).
+constexpr int kBandWidth = 640, kBandHeight = 480;
+constexpr double kBoxes[2][2] = {{120, 200}, {400, 480}};
+constexpr int kBoxTop = 118, kBoxBottom = 400, kTapeTop = 100;
+
+void draw_tape_and_boxes(std::vector<uint8_t> &img, int frame, int disparity,
+                         bool boxes) {
+  img.assign(static_cast<size_t>(kBandWidth) * kBandHeight, 90);
+  for (int y = 0; y < kBandHeight; y++)
+    for (int x = 0; x < kBandWidth; x++) {
+      uint8_t &v = img[static_cast<size_t>(y) * kBandWidth + x];
+      // The tape: 8 px tall, 3 px lower in frame 1, rippling a little.
+      const int top = kTapeTop + 3 * frame +
+                      static_cast<int>(std::lround(2 * std::sin(x / 40.0)));
+      if (y >= top && y < top + 8) v = 200;
+      if (!boxes || y < kBoxTop || y >= kBoxBottom) continue;
+      for (const auto &b : kBoxes) {
+        const int shift = 3 * frame - disparity;
+        if (x < b[0] + shift || x >= b[1] + shift) continue;
+        const int u = x - shift;
+        v = ((u / 6 + y / 6) & 1) ? 60 : 170;
+      }
+    }
+}
+
+// Both views of the tape (and the boxes) analysed: the second frame's result.
+ReldispResult analyse_tape(bool boxes) {
+  ReldispAnalyzer *a = reldisp_analyzer_new(nullptr, nullptr);
+  g_assert_nonnull(a);
+  std::vector<uint8_t> l, r;
+  ReldispResult result;
+  for (int frame = 0; frame < 2; frame++) {
+    draw_tape_and_boxes(l, frame, 0, boxes);
+    draw_tape_and_boxes(r, frame, 10, boxes);
+    const ReldispPlane pl{l.data(), kBandWidth, kBandHeight, kBandWidth};
+    const ReldispPlane pr{r.data(), kBandWidth, kBandHeight, kBandWidth};
+    g_assert_cmpint(
+        reldisp_analyzer_process(a, &pl, &pr, frame * 33333333, &result), ==,
+        RELDISP_OK);
+  }
+  g_assert_cmpint(result.state, ==, RELDISP_FRAME_ANALYSED);
+  reldisp_analyzer_free(a);
+  return result;
+}
+
+// A long thin mover passing two others joins neither of them: each box is
+// its own object, measured at its own extremities.
+void test_tape_joins_nothing() {
+  const ReldispResult r = analyse_tape(true);
+  for (int c = 0; c < 2; c++) {
+    g_assert_cmpuint(r.n_regions[c], ==, 2);
+    const double shift = c == RELDISP_CAMERA_RIGHT ? -10.0 : 0.0;
+    for (int k = 0; k < 2; k++) {
+      const ReldispRegion &g = r.regions[c][k];
+      // The box moved 3 px: its motion spans where it was and is.
+      g_test_message("camera %d region %d: x %.1f-%.1f y %.1f-%.1f", c, k, g.x0,
+                     g.x1, g.y0, g.y1);
+      g_assert_cmpfloat(std::fabs(g.x0 - (kBoxes[k][0] + shift)), <=, 1.5);
+      g_assert_cmpfloat(std::fabs(g.x1 - (kBoxes[k][1] + 3 + shift)), <=, 1.5);
+    }
+  }
+  g_assert_cmpuint(r.n_objects, ==, 2);
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    g_assert_true(r.objects[k].valid);
+    g_assert_cmpfloat(std::fabs(r.objects[k].raw_disparity - 10.0), <=, 1.0);
+  }
+}
+
+// A tape that passes nothing is a mover itself, and is reported.
+void test_lone_tape_is_a_region() {
+  const ReldispResult r = analyse_tape(false);
+  for (int c = 0; c < 2; c++) {
+    g_assert_cmpuint(r.n_regions[c], ==, 1);
+    g_assert_cmpfloat(r.regions[c][0].x1 - r.regions[c][0].x0, >, 600.0);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/crowd/no-gross-errors", test_no_gross_errors);
   g_test_add_func("/crowd/truth", test_crowd_truth);
+  g_test_add_func("/crowd/tape-joins-nothing", test_tape_joins_nothing);
+  g_test_add_func("/crowd/lone-tape-is-a-region", test_lone_tape_is_a_region);
   return g_test_run();
 }
