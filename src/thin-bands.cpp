@@ -40,7 +40,7 @@ constexpr int kBandElongation = 8;
 // beyond the movers it touches on one side at least, or crosses the
 // picture (comes within kBandBeyond of both sides).
 constexpr double kBandOverMovers = 1.5;
-constexpr double kBandMoverLeast = 0.04;
+constexpr double kBandMoverLeast = 0.08;
 constexpr double kBandPast = 0.2;
 constexpr double kBandBeyond = 0.1;
 // A chain this much of whose blocks lie where a band was within the last
@@ -335,17 +335,18 @@ std::vector<int> ThinBands::held_blocks() {
   return held;
 }
 
-void ThinBands::remember_bands() {
+void ThinBands::remember_bands(const std::vector<uint8_t> &proven) {
   // Grown along columns: a ripple moves it up and down.
   const int nw = words_;
   remembered_.assign(band_bits_.size(), 0);
-  for (int y = 0; y < blocks_y_; y++)
-    for (int k = -kChainRows; k <= kChainRows; k++) {
-      if (y + k < 0 || y + k >= blocks_y_) continue;
-      for (int i = 0; i < nw; i++)
-        remembered_[static_cast<size_t>(y + k) * nw + i] |=
-            band_bits_[static_cast<size_t>(y) * nw + i];
-    }
+  for (const int block : thin_list_) {
+    if (!proven[chain_root(piece_of_[block])]) continue;
+    const int x = block % blocks_x_, y = block / blocks_x_;
+    for (int k = std::max(0, y - kChainRows);
+         k <= std::min(blocks_y_ - 1, y + kChainRows); k++)
+      remembered_[static_cast<size_t>(k) * nw + x / 64] |= uint64_t{1}
+                                                           << (x % 64);
+  }
   frames_unseen_ = 0;
 }
 
@@ -397,6 +398,7 @@ bool ThinBands::find(const uint64_t *moving, int blocks_x, int blocks_y,
   // reaching in).
   const std::vector<uint8_t> candidate = is_band;
   const std::vector<int> held = held_blocks();
+  std::vector<uint8_t> proven(pieces_.size(), 0);
   find_movers(candidate, reach);
   any = false;
   for (size_t i = 0; i < pieces_.size(); i++)
@@ -406,24 +408,28 @@ bool ThinBands::find(const uint64_t *moving, int blocks_x, int blocks_y,
       const double beyond = kBandPast * blocks_x;
       const bool crosses = c.x0 <= kBandBeyond * blocks_x &&
                            c.x1 >= (1.0 - kBandBeyond) * blocks_x;
-      // Where a band was a moment ago, one is again: it need not show
-      // again how it passes the movers, which may hide much of it.
-      const bool held_on = held[i] >= kBandHeld * c.blocks;
-      is_band[i] =
-          m.widest >= kBandMoverLeast * blocks_x &&
-          (held_on ||
-           (c.x1 - c.x0 >= kBandOverMovers * m.widest &&
-            (crosses || c.x0 <= m.x0 - beyond || c.x1 >= m.x1 + beyond)));
+      const bool passes = m.widest >= kBandMoverLeast * blocks_x &&
+                          c.x1 - c.x0 >= kBandOverMovers * m.widest;
+      proven[i] =
+          passes && (crosses || c.x0 <= m.x0 - beyond || c.x1 >= m.x1 + beyond);
+      // Where a proven band was a moment ago, one is again: it need not
+      // show again how far it runs past the movers, which may hide much
+      // of it.  Only proven bands are remembered, so that nothing holds
+      // itself on.
+      is_band[i] = proven[i] || (passes && held[i] >= kBandHeld * c.blocks);
       any = any || is_band[i];
     }
   if (!any) return false;
-  for (const int block : thin_list_)
-    if (is_band[chain_root(piece_of_[block])]) {
-      const int x = block % blocks_x, y = block / blocks_x;
-      band_bits_[static_cast<size_t>(y) * words + x / 64] |= uint64_t{1}
-                                                             << (x % 64);
-    }
-  remember_bands();
+  bool any_proven = false;
+  for (const int block : thin_list_) {
+    const int chain = chain_root(piece_of_[block]);
+    if (!is_band[chain]) continue;
+    const int x = block % blocks_x, y = block / blocks_x;
+    band_bits_[static_cast<size_t>(y) * words + x / 64] |= uint64_t{1}
+                                                           << (x % 64);
+    any_proven = any_proven || proven[chain];
+  }
+  if (any_proven) remember_bands(proven);
   return true;
 }
 

@@ -77,8 +77,9 @@ class ThinBands {
   // The chains' blocks (per piece's chain root) lying where the bands
   // were remembered.
   std::vector<int> held_blocks();
-  // This frame's bands, grown a little along columns, for the next frames.
-  void remember_bands();
+  // This frame's proven bands (per piece's chain root), grown a little
+  // along columns, for the next frames.
+  void remember_bands(const std::vector<uint8_t> &proven);
   std::vector<uint64_t> band_bits_;
   std::vector<uint64_t> remembered_;
   int frames_unseen_ = 0;
