@@ -38,6 +38,7 @@ void BlockComponent::take_in(const BlockComponent &o) {
   active_y0 = std::min(active_y0, o.active_y0);
   active_x1 = std::max(active_x1, o.active_x1);
   active_y1 = std::max(active_y1, o.active_y1);
+  moving_blocks += o.moving_blocks;
 }
 
 namespace {
@@ -125,6 +126,24 @@ int count_bits(const uint64_t *bits, int from, int to) {
 
 bool test_bit(const uint64_t *bits, int i) {
   return (bits[i / 64] >> (i % 64)) & 1;
+}
+
+// A piece with fewer moving blocks than this, at 160 blocks (640 px)
+// across, is too little to be a mover of its own: a head above shoulders,
+// a walker's lower legs below arms swinging.  Scaled with the width.
+constexpr int kLeastMoverBlocks = 32;
+constexpr int kLeastMoverWidth = 160;
+
+// Whether a and b, sharing columns, are one mover: their boxes overlap or
+// touch (pieces stacked up), or one of them is too little to be a mover of
+// its own.  Columns alone do not join two movers: one further up or down
+// the picture (a second row of people, a tape above their heads) stays
+// apart.
+bool one_mover(const BlockComponent &a, const BlockComponent &b,
+               int least_blocks) {
+  if (b.x1 <= a.x0 || b.x0 >= a.x1) return false;
+  if (b.y1 >= a.y0 && b.y0 <= a.y1) return true;
+  return std::min(a.moving_blocks, b.moving_blocks) < least_blocks;
 }
 
 }  // namespace
@@ -222,11 +241,14 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
     const uint64_t *moving = mover_row(run.y);
     const int first = std::min(run.x1, next_bit(moving, nw, run.x0, true));
     const int last = first < run.x1 ? last_bit_before(moving, run.x1) : -1;
-    const BlockComponent piece =
-        first <= last
-            ? BlockComponent{run.x0, run.y, run.x1,   run.y + 1,
-                             first,  run.y, last + 1, run.y + 1}
-            : BlockComponent{run.x0, run.y, run.x1, run.y + 1, bx, by, 0, 0};
+    BlockComponent piece{run.x0, run.y, run.x1, run.y + 1, bx, by, 0, 0, 0};
+    if (first <= last) {
+      piece.active_x0 = first;
+      piece.active_y0 = run.y;
+      piece.active_x1 = last + 1;
+      piece.active_y1 = run.y + 1;
+      piece.moving_blocks = count_bits(moving, first, last + 1);
+    }
     int &c = component_of[r];
     if (c < 0) {
       c = static_cast<int>(components_.size());
@@ -244,9 +266,10 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
     return;
   }
 
-  // Column-run segmentation on top: components sharing columns are one
-  // region (a head above shoulders, legs below a torso), because what is
-  // measured is where motion begins and ends along the rows.
+  // Components are joined into regions where they are one mover
+  // (one_mover), then again where what was joined makes one.
+  const int least_blocks =
+      std::max(1, kLeastMoverBlocks * bx / kLeastMoverWidth);
   std::vector<int> &merged_into = scratch_merge_;
   merged_into.resize(components_.size());
   for (size_t i = 0; i < components_.size(); i++)
@@ -259,7 +282,7 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
         if (merged_into[j] != static_cast<int>(j)) continue;
         BlockComponent &a = components_[i];
         const BlockComponent &b = components_[j];
-        if (b.x1 <= a.x0 || b.x0 >= a.x1) continue;
+        if (!one_mover(a, b, least_blocks)) continue;
         a.take_in(b);
         merged_into[j] = static_cast<int>(i);
         changed = true;
@@ -289,7 +312,8 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
 void BlockGrid::add_band_component() {
   const int nw = block_words_;
   const int label = static_cast<int>(components_.size());
-  BlockComponent band{blocks_x_, blocks_y_, 0, 0, blocks_x_, blocks_y_, 0, 0};
+  BlockComponent band{blocks_x_, blocks_y_, 0, 0, blocks_x_,
+                      blocks_y_, 0,         0, 0};
   band.band = true;
   for (int y = 0; y < blocks_y_; y++) {
     const uint64_t *bits = bands_.bands().data() + static_cast<size_t>(y) * nw;
@@ -299,7 +323,7 @@ void BlockGrid::add_band_component() {
       const int index = static_cast<int>(runs_.size());
       runs_.push_back({y, x, end, index});
       run_component_.push_back(label);
-      band.take_in({x, y, end, y + 1, x, y, end, y + 1});
+      band.take_in({x, y, end, y + 1, x, y, end, y + 1, end - x});
       x = end < blocks_x_ ? next_bit(bits, nw, end, true) : blocks_x_;
     }
   }

@@ -24,12 +24,14 @@ constexpr int kBlockSize = 4;
 constexpr uint16_t kNoLabel = 0xffff;
 
 // A connected set of grown moving blocks: its box in blocks, [x0, x1) x
-// [y0, y1), and the box of the moving blocks themselves inside it.  A band
-// (ThinBands) is a component of its own blocks, not grown, and is not a
-// mover to measure: it only keeps its pixels out of the movers' boxes.
+// [y0, y1), the box of the moving blocks themselves inside it, and how many
+// blocks move.  A band (ThinBands) is a component of its own blocks, not
+// grown, and is not a mover to measure: it only keeps its pixels out of the
+// movers' boxes.
 struct BlockComponent {
   int x0, y0, x1, y1;
   int active_x0, active_y0, active_x1, active_y1;
+  int moving_blocks;
   bool band = false;
   void take_in(const BlockComponent &o);
 };
@@ -45,9 +47,10 @@ class BlockGrid {
 
   // Grows the moving blocks by merge_blocks (joining the parts of one
   // mover), and makes the connected components of what is grown; those
-  // sharing columns are one.  Bands crossing the picture are set apart
-  // first, so that they join nothing, and come last as one band
-  // component.  With single_region everything is one.
+  // that share columns are one region where their boxes overlap or touch,
+  // or where one is too little to be a mover of its own.  Bands crossing the
+  // picture are set apart first, so that they join nothing, and come last as
+  // one band component.  With single_region everything is one.
   void find_components(int merge_blocks, bool single_region);
 
   const std::vector<BlockComponent> &components() const { return components_; }

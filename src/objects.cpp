@@ -82,13 +82,15 @@ constexpr double kLargestWidthChange = 0.5;
 constexpr double kSkewWidthRate = 2.0;
 
 // The most neighbouring regions of one camera taken together as one object.
-constexpr int kMaxPieces = 3;
+constexpr int kMaxPieces = 4;
 // A match's quality is 1 for a perfect pair and falls with the differences
 // in rows and width; each extra piece costs it this much, so that separate
 // objects, each matched well, stay separate, while a mover that fell apart
 // differently in the two views is taken whole.
 constexpr double kPiecePenalty = 0.2;
 constexpr double kMinimumQuality = 0.02;
+// A candidate this good against the match's quality makes it ambiguous.
+constexpr double kAmbiguousQuality = 0.85;
 
 // Two regions whose pictures correlate less than this at the pair's
 // disparity are not one thing (a textured figure against its own image
@@ -319,6 +321,54 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
   }
 }
 
+// A region that a match takes alone, while a region of the other camera
+// that no match took would pair with it nearly as well at another
+// disparity, is ambiguous (one bar of two alike, a sliver of an edge): the
+// match is refused, not guessed.  A region that another match took is no
+// alternative: the order of the views decided between them.
+void refuse_ambiguous(const ReldispRegion *left, int n_left,
+                      const ReldispRegion *right, int n_right,
+                      const std::vector<double> &single,
+                      std::vector<RegionMatch> &matches) {
+  std::vector<bool> taken[2] = {std::vector<bool>(n_left, false),
+                                std::vector<bool>(n_right, false)};
+  for (const RegionMatch &m : matches) {
+    for (int i = 0; i < m.left_count; i++) taken[0][m.left_first + i] = true;
+    for (int j = 0; j < m.right_count; j++) taken[1][m.right_first + j] = true;
+  }
+  // Whether region i of the left view (from_left) or of the right view,
+  // matched at disparity d with quality, has a free alternative.
+  auto has_alternative = [&](bool from_left, int i, double d, double quality) {
+    const int n_other = from_left ? n_right : n_left;
+    for (int k = 0; k < n_other; k++) {
+      if (taken[from_left ? 1 : 0][k]) continue;
+      const int l = from_left ? i : k, r = from_left ? k : i;
+      const double q = single[static_cast<size_t>(l) * n_right + r];
+      if (q <= 0.0 || q < kAmbiguousQuality * quality) continue;
+      RegionMatch other;
+      other.left = left[l];
+      other.right = right[r];
+      double other_d = 0.0;
+      if (!match_disparity(other, other_d)) continue;
+      const double apart = std::max(
+          kPairsAgreePixels,
+          kPairsAgreeFraction * std::max(std::fabs(d), std::fabs(other_d)));
+      if (std::fabs(other_d - d) > apart) return true;
+    }
+    return false;
+  };
+  auto ambiguous = [&](const RegionMatch &m) {
+    double d = 0.0;
+    if (!match_disparity(m, d)) return false;
+    return (m.left_count == 1 &&
+            has_alternative(true, m.left_first, d, m.quality)) ||
+           (m.right_count == 1 &&
+            has_alternative(false, m.right_first, d, m.quality));
+  };
+  matches.erase(std::remove_if(matches.begin(), matches.end(), ambiguous),
+                matches.end());
+}
+
 }  // namespace
 
 std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
@@ -340,6 +390,9 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
   };
   std::vector<Step> step(best.size(), {0, 0});
   std::vector<double> step_quality(best.size(), 0.0);
+  // Each single region's quality against each single one of the other
+  // camera: the candidates a match is held against.
+  std::vector<double> single(static_cast<size_t>(n_left) * n_right, 0.0);
   for (int i = 0; i <= n_left; i++)
     for (int j = 0; j <= n_right; j++) {
       if (i == 0 && j == 0) continue;
@@ -360,6 +413,8 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
           const ReldispRegion r = union_of(right, j - b, b);
           const double quality =
               pair_gain(params, max_disparity, l, r, views, skew);
+          if (a == 1 && b == 1)
+            single[static_cast<size_t>(i - 1) * n_right + j - 1] = quality;
           if (quality <= 0.0) continue;
           // Weighed by how much motion the match explains.
           const double g =
@@ -393,6 +448,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
     if (how.a == 0 && how.b == 0) break;
   }
   std::reverse(matches.begin(), matches.end());
+  refuse_ambiguous(left, n_left, right, n_right, single, matches);
   merge_same_depth(params, left, right, matches);
   return matches;
 }

@@ -441,22 +441,26 @@ void test_far_disparity() {
                     0.0);
 }
 
-// A region seen by one camera only (the other view has nothing there) is
-// reported unmatched, not paired with something else.
-void test_unmatched_region() {
+// Each fill of left and right, drawn on a flat frame, analysed after that
+// frame: what appeared is what moved.
+struct Fill {
+  int x0, x1, y0, y1;
+  uint8_t level;
+};
+
+ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
+                            const std::vector<Fill> &right_fills) {
   const int w = 320, h = 200;
   synthetic::Image before(w, h), left(w, h), right(w, h);
   synthetic::render(before, nullptr, 60, {0, 0, 0, 0}, nullptr, 0);
   left = before;
   right = before;
-  auto fill = [](synthetic::Image &im, int x0, int x1, int y0, int y1,
-                 uint8_t v) {
-    for (int y = y0; y < y1; y++)
-      for (int x = x0; x < x1; x++) im.row(y)[x] = v;
-  };
-  fill(left, 60, 100, 40, 160, 200);  // A, at disparity 10
-  fill(right, 50, 90, 40, 160, 200);
-  fill(left, 220, 260, 60, 120, 30);  // B, left view only
+  for (const Fill &f : left_fills)
+    for (int y = f.y0; y < f.y1; y++)
+      for (int x = f.x0; x < f.x1; x++) left.row(y)[x] = f.level;
+  for (const Fill &f : right_fills)
+    for (int y = f.y0; y < f.y1; y++)
+      for (int x = f.x0; x < f.x1; x++) right.row(y)[x] = f.level;
   ReldispParams p = analyzer_params();
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, nullptr);
   ReldispResult r;
@@ -465,6 +469,17 @@ void test_unmatched_region() {
   const ReldispPlane pr{right.pixels.data(), w, h, right.stride};
   reldisp_analyzer_process(a, &b, &b, 0, &r);
   reldisp_analyzer_process(a, &pl, &pr, 33333333, &r);
+  reldisp_analyzer_free(a);
+  return r;
+}
+
+// A region seen by one camera only (the other view has nothing there) is
+// reported unmatched, not paired with something else.
+void test_unmatched_region() {
+  // A at disparity 10; B in the left view only.
+  const ReldispResult r =
+      analyse_fills({{60, 100, 40, 160, 200}, {220, 260, 60, 120, 30}},
+                    {{50, 90, 40, 160, 200}});
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 2);
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
   g_assert_cmpuint(r.n_objects, ==, 1);
@@ -473,7 +488,45 @@ void test_unmatched_region() {
   g_assert_cmpint(r.regions[RELDISP_CAMERA_LEFT][0].object, ==, 0);
   g_assert_cmpint(r.regions[RELDISP_CAMERA_LEFT][1].object, ==, -1);
   g_assert_cmpint(r.regions[RELDISP_CAMERA_RIGHT][0].object, ==, 0);
-  reldisp_analyzer_free(a);
+}
+
+// Two movers that share columns but lie apart up and down the picture (a
+// walker further back, seen above a nearer one's legs) are two objects,
+// each at its own disparity.
+void test_stacked_movers_apart() {
+  const ReldispResult r =
+      analyse_fills({{60, 140, 20, 80, 200}, {100, 200, 130, 190, 30}},
+                    {{50, 130, 20, 80, 200}, {80, 180, 130, 190, 30}});
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 2);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 2);
+  g_assert_cmpuint(r.n_objects, ==, 2);
+  // Nearest first.
+  const double expected[2] = {20.0, 10.0};
+  for (uint32_t k = 0; k < 2; k++) {
+    g_assert_true(r.objects[k].valid);
+    g_assert_true(r.objects[k].leftmost_valid && r.objects[k].rightmost_valid);
+    g_assert_cmpfloat_with_epsilon(r.objects[k].raw_disparity, expected[k],
+                                   0.5);
+  }
+}
+
+// A bar the other camera shows twice, as two bars alike at different
+// disparities, is not paired with either: which one is its partner is not
+// known, and a guess is wrong half the time.
+void test_ambiguous_partner_refused() {
+  const ReldispResult r =
+      analyse_fills({{150, 158, 40, 160, 200}},
+                    {{140, 148, 40, 160, 200}, {100, 108, 40, 160, 200}});
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 2);
+  for (uint32_t k = 0; k < r.n_objects; k++) g_assert_false(r.objects[k].valid);
+  g_assert_cmpint(r.regions[RELDISP_CAMERA_LEFT][0].object, ==, -1);
+  // Shown once, the same bar is paired.
+  const ReldispResult once =
+      analyse_fills({{150, 158, 40, 160, 200}}, {{140, 148, 40, 160, 200}});
+  g_assert_cmpuint(once.n_objects, ==, 1);
+  g_assert_true(once.objects[0].valid);
+  g_assert_cmpfloat_with_epsilon(once.objects[0].raw_disparity, 10.0, 0.5);
 }
 
 }  // namespace
@@ -490,5 +543,8 @@ int main(int argc, char **argv) {
                   test_vertical_offset_estimate);
   g_test_add_func("/objects/unmatched-region", test_unmatched_region);
   g_test_add_func("/objects/far-disparity", test_far_disparity);
+  g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
+  g_test_add_func("/objects/ambiguous-partner-refused",
+                  test_ambiguous_partner_refused);
   return g_test_run();
 }
