@@ -107,7 +107,7 @@ constexpr int kExtremityShiftSlack = 1;
 // 8 %); beyond, one of them is another thing's.  Within kPairsSamePixels
 // they confirm each other.
 constexpr double kPairsAgreePixels = 2.0;
-constexpr double kPairsAgreeFraction = 0.12;
+constexpr double kPairsAgreeFraction = 0.08;
 constexpr double kPairsSamePixels = 1.0;
 // What a pair's evidence is taken to be where the pictures could not be
 // compared (too flat, too near a border), and for a pair the pictures do
