@@ -259,21 +259,34 @@ double pair_gain(const ReldispParams &params, double max_disparity,
   return quality;
 }
 
-// The disparity of a match from its extremity pairs clear of the borders;
-// false when both are at a border.
-bool match_disparity(const RegionMatch &m, double &d) {
+// The disparity of a pair of regions from its extremity pairs clear of
+// the borders; false when both are at a border.
+bool clear_disparity(const ReldispRegion &l, const ReldispRegion &r,
+                     double &d) {
   double sum = 0.0;
   int n = 0;
-  if (!m.left.left_at_border && !m.right.left_at_border) {
-    sum += m.left.x0 - m.right.x0;
+  if (!l.left_at_border && !r.left_at_border) {
+    sum += l.x0 - r.x0;
     n++;
   }
-  if (!m.left.right_at_border && !m.right.right_at_border) {
-    sum += m.left.x1 - m.right.x1;
+  if (!l.right_at_border && !r.right_at_border) {
+    sum += l.x1 - r.x1;
     n++;
   }
   d = n ? sum / n : 0.0;
   return n > 0;
+}
+
+bool match_disparity(const RegionMatch &m, double &d) {
+  return clear_disparity(m.left, m.right, d);
+}
+
+// Two disparities too far apart for one mover: more than kPairsAgreePixels
+// and kPairsAgreeFraction of the larger.
+bool too_far_apart(double a, double b) {
+  return std::fabs(a - b) >
+         std::max(kPairsAgreePixels,
+                  kPairsAgreeFraction * std::max(std::fabs(a), std::fabs(b)));
 }
 
 // Neighbouring objects at the same depth, sharing rows and close beside
@@ -345,15 +358,10 @@ void refuse_ambiguous(const ReldispRegion *left, int n_left,
       const int l = from_left ? i : k, r = from_left ? k : i;
       const double q = single[static_cast<size_t>(l) * n_right + r];
       if (q <= 0.0 || q < kAmbiguousQuality * quality) continue;
-      RegionMatch other;
-      other.left = left[l];
-      other.right = right[r];
       double other_d = 0.0;
-      if (!match_disparity(other, other_d)) continue;
-      const double apart = std::max(
-          kPairsAgreePixels,
-          kPairsAgreeFraction * std::max(std::fabs(d), std::fabs(other_d)));
-      if (std::fabs(other_d - d) > apart) return true;
+      if (clear_disparity(left[l], right[r], other_d) &&
+          too_far_apart(d, other_d))
+        return true;
     }
     return false;
   };
@@ -523,10 +531,7 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   if (both && apart <= kPairsSamePixels) return 1.0;
   // Within what one mover's depth and its edges' thresholding give, they
   // stand unless the pictures refute one and confirm the other.
-  const bool far_apart =
-      apart > std::max(kPairsAgreePixels,
-                       kPairsAgreeFraction * std::max(std::fabs(disparity[0]),
-                                                      std::fabs(disparity[1])));
+  const bool far_apart = too_far_apart(disparity[0], disparity[1]);
   const bool rows_placed = (!l.top_at_border && !r.top_at_border) ||
                            (!l.bottom_at_border && !r.bottom_at_border);
   const double dy = rows_placed ? o.vertical_offset : params.vertical_offset;

@@ -455,12 +455,13 @@ ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
   synthetic::render(before, nullptr, 60, {0, 0, 0, 0}, nullptr, 0);
   left = before;
   right = before;
-  for (const Fill &f : left_fills)
-    for (int y = f.y0; y < f.y1; y++)
-      for (int x = f.x0; x < f.x1; x++) left.row(y)[x] = f.level;
-  for (const Fill &f : right_fills)
-    for (int y = f.y0; y < f.y1; y++)
-      for (int x = f.x0; x < f.x1; x++) right.row(y)[x] = f.level;
+  auto paint = [](synthetic::Image &im, const std::vector<Fill> &fills) {
+    for (const Fill &f : fills)
+      for (int y = f.y0; y < f.y1; y++)
+        for (int x = f.x0; x < f.x1; x++) im.row(y)[x] = f.level;
+  };
+  paint(left, left_fills);
+  paint(right, right_fills);
   ReldispParams p = analyzer_params();
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, nullptr);
   ReldispResult r;
