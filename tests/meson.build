@@ -77,6 +77,13 @@ test('examples/help', python3,
   suite : 'examples',
 )
 
+# Every case in the core and element test files is registered above.
+test('registered-cases', python3,
+  args : [meson.current_source_dir() / 'check-registered.py',
+    meson.current_source_dir()],
+  suite : 'core',
+)
+
 # The C example built against the build tree as the docs show, without
 # installing anything.
 uninstalled_env = environment(gst_test_env_vars)

@@ -16,10 +16,10 @@ core_suites = {
   'objects' : ['test-objects.cpp', 300, [
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
-    'far-disparity',
+    'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
-    'no-gross-errors', 'truth',
+    'no-gross-errors', 'truth', 'tape-joins-nothing', 'lone-tape-is-a-region',
   ]],
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
