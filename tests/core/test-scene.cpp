@@ -40,10 +40,10 @@ void render(Scene &s, ReldispCamera view, double t, std::vector<uint8_t> &luma,
             std::vector<uint8_t> &surface) {
   luma.assign(kWidth * kHeight, 0);
   surface.assign(kWidth * kHeight, 0);
-  g_assert_cmpint(reldisp_scene_render(s.handle, view, t, kWidth, kHeight,
-                                       luma.data(), kWidth, surface.data(),
-                                       kWidth),
-                  ==, RELDISP_OK);
+  g_assert_cmpint(
+      reldisp_scene_render(s.handle, view, t, kWidth, kHeight, luma.data(),
+                           kWidth, surface.data(), kWidth),
+      ==, RELDISP_OK);
 }
 
 void test_deterministic() {
@@ -71,8 +71,7 @@ void test_parallel_geometry() {
   for (double z : {1.0, 2.0, 3.5, 5.0}) {
     Scene s(stand_at(z));
     ReldispSceneTruth truth;
-    g_assert_cmpint(reldisp_scene_truth(s.handle, 0.4, kWidth, kHeight,
-                                        &truth),
+    g_assert_cmpint(reldisp_scene_truth(s.handle, 0.4, kWidth, kHeight, &truth),
                     ==, RELDISP_OK);
     g_assert_cmpint(truth.n_figures, ==, 1);
     const double expected = f * 0.08 / z;
@@ -80,8 +79,8 @@ void test_parallel_geometry() {
     g_assert_cmpfloat_with_epsilon(truth.figures[0].leftmost_disparity,
                                    expected, 1e-9);
     g_assert_cmpfloat_with_epsilon(truth.figures[0].depth, z, 1e-12);
-    g_assert_cmpfloat_with_epsilon(reldisp_scene_focal_length(s.handle, 640),
-                                   f, 1e-9);
+    g_assert_cmpfloat_with_epsilon(reldisp_scene_focal_length(s.handle, 640), f,
+                                   1e-9);
 
     // The rendered silhouette sits where the truth says: the first figure
     // column on the figure's widest row, in both views.
@@ -113,8 +112,8 @@ void test_convergence_geometry() {
     reldisp_scene_truth(s.handle, 0.0, kWidth, kHeight, &truth);
     const double xc = 0.04 * std::cos(c) - z * std::sin(c);
     const double zc = 0.04 * std::sin(c) + z * std::cos(c);
-    g_assert_cmpfloat_with_epsilon(truth.figures[0].disparity,
-                                   2 * f * xc / zc, 1e-9);
+    g_assert_cmpfloat_with_epsilon(truth.figures[0].disparity, 2 * f * xc / zc,
+                                   1e-9);
     // Convergent cameras lower every disparity (it may turn negative).
     g_assert_cmpfloat(truth.figures[0].disparity, <, f * 0.08 / z);
   }
@@ -160,10 +159,9 @@ void test_scenarios_move() {
                         0.1);
     if (sc == RELDISP_SCENARIO_ROTATE)
       // Turning shoulders: one side nearer, the other farther.
-      g_assert_cmpfloat(
-          (a.figures[0].leftmost_depth - 1.0) *
-              (a.figures[0].rightmost_depth - 1.0),
-          <, 0.0);
+      g_assert_cmpfloat((a.figures[0].leftmost_depth - 1.0) *
+                            (a.figures[0].rightmost_depth - 1.0),
+                        <, 0.0);
   }
 }
 
@@ -186,8 +184,8 @@ void test_bad_arguments() {
   g_assert_cmpint(reldisp_scene_render(s.handle, RELDISP_CAMERA_LEFT, 0, 2, 2,
                                        pixel, 1, nullptr, 0),
                   ==, RELDISP_ERROR_INVALID_ARGUMENT);
-  g_assert_cmpint(reldisp_scene_render(s.handle, RELDISP_CAMERA_LEFT, NAN, 2,
-                                       2, pixel, 2, nullptr, 0),
+  g_assert_cmpint(reldisp_scene_render(s.handle, RELDISP_CAMERA_LEFT, NAN, 2, 2,
+                                       pixel, 2, nullptr, 0),
                   ==, RELDISP_ERROR_INVALID_ARGUMENT);
   g_assert_cmpint(reldisp_scene_render(nullptr, RELDISP_CAMERA_LEFT, 0, 2, 2,
                                        pixel, 2, nullptr, 0),
