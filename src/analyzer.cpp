@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "camera-motion.hpp"
+#include "depth-check.hpp"
 #include "lens.hpp"
 #include "objects.hpp"
 #include "reldisp-core.h"
@@ -33,6 +34,7 @@ struct _ReldispAnalyzer {
   ReldispParams params;
   reldisp::CameraMotion cameras[2];
   std::vector<ReldispRegion> regions[2];
+  reldisp::DepthCheck depth_check;
   reldisp::ObjectTracker tracker;
   bool have_time = false;
   int64_t reference_time = 0;
@@ -62,6 +64,11 @@ constexpr size_t kCalibrationFrames = 15;
 
 // Cameras closer in time than this (s) saw one instant.
 constexpr double kTogetherSkew = 1e-3;
+
+// An object with less evidence than this (match quality times how well the
+// pictures bear its pairs out, 0..1) has its pairs checked against the
+// depth of the pictures inward of them.
+constexpr double kDoubtfulEvidence = 0.5;
 
 // Cameras further apart in time than this are not one stereo pair.
 constexpr int64_t kMaxTimeOffsetNs = 1000000000;
@@ -196,6 +203,68 @@ ReldispCameraMotion region_motion(const ReldispCameraMotion &camera,
   return m;
 }
 
+void prepare_depth_check(ReldispAnalyzer *a, const reldisp::StereoViews &views,
+                         int width, const ReldispResult *result) {
+  const ReldispParams &p = a->params;
+  const double thresholds[2] = {result->cameras[0].threshold,
+                                result->cameras[1].threshold};
+  const reldisp::DepthSearch search{
+      p.min_disparity - p.disparity_offset,
+      reldisp::largest_disparity(p, width) - p.disparity_offset,
+      p.vertical_offset};
+  a->depth_check.prepare(views, thresholds, search);
+}
+
+// An extremity pair whose disparity the pictures inward of it, in either
+// view, do not have is two movers' edges, not one edge seen twice.
+void refuse_contradicted_pairs(ReldispAnalyzer *a,
+                               const reldisp::RegionMatch &m, int width,
+                               ReldispObject &o) {
+  int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
+  const double disparity[2] = {o.leftmost_disparity, o.rightmost_disparity};
+  bool refused = false;
+  for (int side = 0; side < 2; side++) {
+    if (!*valid[side]) continue;
+    if (a->depth_check.contradicts(RELDISP_CAMERA_LEFT, side, m.left,
+                                   disparity[side]) ||
+        a->depth_check.contradicts(RELDISP_CAMERA_RIGHT, side, m.right,
+                                   disparity[side])) {
+      *valid[side] = 0;
+      refused = true;
+    }
+  }
+  if (refused) reldisp::measure_pairs(a->params, width, o);
+}
+
+// An object whose two pairs both stand, too far apart for one mover, is
+// two movers side by side in one region (a near walker and the part of a
+// far one it does not hide): where the strips show each pair's depth on
+// its side, it is cut in two, each with its own pair, instead of
+// reporting their mean, a depth where nothing is.  o keeps the left one,
+// right_one receives the other.
+bool divide_side_by_side(ReldispAnalyzer *a, const reldisp::RegionMatch &m,
+                         int width, ReldispObject &o,
+                         ReldispObject &right_one) {
+  if (!o.leftmost_valid || !o.rightmost_valid ||
+      !reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity))
+    return false;
+  const double cut = a->depth_check.divide(m.left, o.leftmost_disparity,
+                                           o.rightmost_disparity);
+  if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return false;
+  right_one = o;
+  o.left.x1 = cut;
+  o.right.x1 = cut - o.leftmost_disparity;
+  o.rightmost_valid = 0;
+  o.rightmost_disparity = o.leftmost_disparity;
+  right_one.left.x0 = cut;
+  right_one.right.x0 = cut - right_one.rightmost_disparity;
+  right_one.leftmost_valid = 0;
+  right_one.leftmost_disparity = right_one.rightmost_disparity;
+  reldisp::measure_pairs(a->params, width, o);
+  reldisp::measure_pairs(a->params, width, right_one);
+  return true;
+}
+
 // Pairs the cameras' regions into objects, follows them, and orders them
 // nearest valid first.
 void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
@@ -239,6 +308,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
     // their extremity pairs are not held against each other.
     const reldisp::StereoViews *together =
         skew <= kTogetherSkew ? views : nullptr;
+    if (together) prepare_depth_check(a, *together, width, result);
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
       ReldispObject &o = result->objects[n++];
@@ -246,10 +316,22 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
                   region_motion(result->cameras[1], m.right), o);
       evidence[n - 1] =
           m.quality * reldisp::confirm_extremity_pairs(p, width, together, o);
+      // The pictures are matched where a pair is in doubt: little evidence
+      // for it, or regions joined into one object.
+      const bool doubtful = evidence[n - 1] < kDoubtfulEvidence ||
+                            m.left_count > 1 || m.right_count > 1;
+      if (together && doubtful) refuse_contradicted_pairs(a, m, width, o);
       o.left_region = m.left_first;
       o.right_region = m.right_first;
       pieces_left[n - 1] = m.left_count;
       pieces_right[n - 1] = m.right_count;
+      if (together && n < RELDISP_MAX_OBJECTS &&
+          divide_side_by_side(a, m, width, o, result->objects[n])) {
+        // The regions name the left one of the two.
+        evidence[n] = evidence[n - 1];
+        pieces_left[n] = pieces_right[n] = 0;
+        n++;
+      }
     }
   }
   result->skew_ns = a->tracker.update(p, width, timestamp, times,

@@ -4,6 +4,7 @@ reldisp_core_sources = files(
   'scene.cpp',
   'camera-motion.cpp',
   'block-grid.cpp',
+  'depth-check.cpp',
   'thin-bands.cpp',
   'motion-profile.cpp',
   'noise-estimate.cpp',

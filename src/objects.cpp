@@ -281,14 +281,6 @@ bool match_disparity(const RegionMatch &m, double &d) {
   return clear_disparity(m.left, m.right, d);
 }
 
-// Two disparities too far apart for one mover: more than kPairsAgreePixels
-// and kPairsAgreeFraction of the larger.
-bool too_far_apart(double a, double b) {
-  return std::fabs(a - b) >
-         std::max(kPairsAgreePixels,
-                  kPairsAgreeFraction * std::max(std::fabs(a), std::fabs(b)));
-}
-
 // Neighbouring objects at the same depth, sharing rows and close beside
 // each other, are the pieces of one mover (two swinging arms beside a still
 // torso): one object.
@@ -383,8 +375,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
                                        const ReldispRegion *left, int n_left,
                                        const ReldispRegion *right, int n_right,
                                        const StereoViews *views, double skew) {
-  const double max_disparity =
-      params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
+  const double max_disparity = largest_disparity(params, width);
   // An order-preserving assignment of most gain (quality times the motion
   // it explains), as in aligning two sequences; a step may take up to
   // kMaxPieces neighbouring regions of either camera as one object, because one
@@ -501,6 +492,16 @@ double ObjectTracker::time_offset(const ReldispParams &params) const {
                                      kOffsetSignificance * e.standard_error))
     return e.offset;
   return params.time_offset_ns * 1e-9;
+}
+
+bool too_far_apart(double a, double b) {
+  return std::fabs(a - b) >
+         std::max(kPairsAgreePixels,
+                  kPairsAgreeFraction * std::max(std::fabs(a), std::fabs(b)));
+}
+
+double largest_disparity(const ReldispParams &params, int width) {
+  return params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
 }
 
 void measure_pairs(const ReldispParams &params, int width, ReldispObject &o) {
@@ -854,10 +855,14 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
     const int later = skew >= 0.0 ? 1 : 0;
     const EdgeMotion &moved = t.edges[later];
     // Where the mean speed held, it tells the offset too (the estimator's
-    // samples).
+    // samples), from objects measured on both sides: a one-sided object's
+    // disparity is one side's, and which side changes from frame to frame
+    // (one mover of two side by side, a side refused), which no offset
+    // explains.
     const bool steady = uncertainties[later] <= kMaximumSkewUncertainty;
     const EdgeMotion &left = t.edges[0];
-    if (o.valid && steady && moved.has_speed && left.has_speed &&
+    const bool both_sides = o.leftmost_valid && o.rightmost_valid;
+    if (o.valid && both_sides && steady && moved.has_speed && left.has_speed &&
         std::max(left.change, left.previous_change) * kEstimatorSkewScale <
             kMaximumSkewUncertainty)
       time_offset_.add(t.id, left.speed, o.raw_disparity, stamped_mean);

@@ -33,6 +33,14 @@ class OneEuroFilter {
   double speed_ = 0.0;
 };
 
+// Two disparities too far apart for one mover: further apart than an
+// object's two pairs may be (kPairsAgreePixels, kPairsAgreeFraction of the
+// larger).
+bool too_far_apart(double a, double b);
+
+// max_disparity, or half the width where it is 0.
+double largest_disparity(const ReldispParams &params, int width);
+
 // An object's disparity from its valid extremity pairs (their mean; valid
 // when there is one), and the distances of it.
 void measure_pairs(const ReldispParams &params, int width, ReldispObject &o);

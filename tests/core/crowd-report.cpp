@@ -13,9 +13,11 @@ int main() {
   const pair_check::Tally t = pair_check::play(RELDISP_SCENARIO_CROWD, 20.0);
   std::printf(
       "crowd, 20 s at 640x480: %d frames, %.2f valid objects a frame\n"
-      "pairs %d: %d off > 1 px (%.2f %%), %d off > 5 px\n",
+      "pairs %d: %d off > 1 px (%.2f %%), %d off > 5 px\n"
+      "objects %d: %d off > 1 px, %d off > 5 px\n",
       t.frames, t.objects_per_frame(), t.pairs, t.off_1px,
-      t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0, t.off_5px);
+      t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0, t.off_5px, t.valid_objects,
+      t.objects_off_1px, t.objects_off_5px);
   for (int k = 0; k < RELDISP_SCENE_MAX_FIGURES; k++)
     if (t.visible[k])
       std::printf("figure %d: measured in %d of the %d frames it is in view\n",

@@ -17,6 +17,7 @@ core_suites = {
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
+    'side-by-side-divided',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'truth', 'tape-joins-nothing', 'lone-tape-is-a-region',
@@ -27,6 +28,9 @@ core_suites = {
   ]],
   'webcam' : ['test-webcam.cpp', 300, [
     'barrel-lens', 'lens-needs-hfov', 'blocky-noise', 'agreement-bounds',
+  ]],
+  'depth-check' : ['test-depth-check.cpp', 60, [
+    'refutes-only-other-depths', 'no-evidence-refutes-nothing',
   ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',

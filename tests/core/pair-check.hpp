@@ -53,6 +53,29 @@ inline double pair_error(const ReldispSceneTruth *t, double x, double d) {
   return std::min(pair_error_at(t[0], x, d), pair_error_at(t[1], x, d));
 }
 
+// The least |d - truth| for an object whose left-view box is [x0, x1]:
+// over the figures whose span meets the box, at the frame's instant or the
+// reference's, and the tape.  An object between two figures' disparities
+// (the mean of one figure's pair and another's) is near neither.
+inline double object_error(const ReldispSceneTruth *t, double x0, double x1,
+                           double d) {
+  double best = INFINITY;
+  for (int i = 0; i < 2; i++) {
+    for (int k = 0; k < t[i].n_figures; k++) {
+      const ReldispFigureTruth &f = t[i].figures[k];
+      if (x1 < f.leftmost_x[RELDISP_CAMERA_LEFT] - kColumnMargin ||
+          x0 > f.rightmost_x[RELDISP_CAMERA_LEFT] + kColumnMargin)
+        continue;
+      for (double truth :
+           {f.disparity, f.leftmost_disparity, f.rightmost_disparity})
+        best = std::min(best, std::fabs(d - truth));
+    }
+    if (t[i].band_disparity > 0.0)
+      best = std::min(best, std::fabs(d - t[i].band_disparity));
+  }
+  return best;
+}
+
 struct Tally {
   int frames = 0;
   int pairs = 0;
@@ -63,6 +86,10 @@ struct Tally {
   int visible[RELDISP_SCENE_MAX_FIGURES] = {};
   int measured[RELDISP_SCENE_MAX_FIGURES] = {};
   int valid_objects = 0;
+  // Valid objects whose disparity (this frame's, not smoothed) is this far
+  // from every figure in their columns.
+  int objects_off_1px = 0;
+  int objects_off_5px = 0;
   double objects_per_frame() const {
     return frames ? static_cast<double>(valid_objects) / frames : 0.0;
   }
@@ -82,6 +109,10 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
     const ReldispObject &o = r.objects[k];
     if (!o.valid) continue;
     tally.valid_objects++;
+    const double e =
+        object_error(truths, o.left.x0, o.left.x1, o.raw_disparity);
+    tally.objects_off_1px += e > 1.0;
+    tally.objects_off_5px += e > 5.0;
     if (o.leftmost_valid)
       tally.count(pair_error(truths, o.left.x0, o.leftmost_disparity));
     if (o.rightmost_valid)

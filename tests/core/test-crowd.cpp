@@ -24,9 +24,9 @@ void test_no_gross_errors() {
     const pair_check::Tally tally = pair_check::play(s, 10.0);
     g_test_message(
         "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
-        "%d off > 5 px",
+        "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
         tally.frames, tally.objects_per_frame(), tally.pairs, tally.off_1px,
-        tally.off_5px);
+        tally.off_5px, tally.objects_off_1px, tally.objects_off_5px);
     g_assert_cmpint(tally.pairs, >, 200);
     // A pair off by more than 5 px from everything at its column.
     g_assert_cmpint(tally.off_5px, ==, 0);

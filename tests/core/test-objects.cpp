@@ -446,7 +446,21 @@ void test_far_disparity() {
 struct Fill {
   int x0, x1, y0, y1;
   uint8_t level;
+  // Not 0: a fixed pseudo-random texture around level instead of a flat
+  // fill, drawn from the fill's left edge, so that the same texture
+  // appears in the other view where the fill is shifted.
+  uint32_t texture = 0;
 };
+
+uint8_t textured(const Fill &f, int x, int y) {
+  uint32_t h = static_cast<uint32_t>(x - f.x0) * 73856093u ^
+               static_cast<uint32_t>(y) * 19349663u ^ f.texture * 83492791u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return static_cast<uint8_t>(
+      std::clamp(f.level - 50 + static_cast<int>(h % 100), 0, 255));
+}
 
 ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
                             const std::vector<Fill> &right_fills) {
@@ -458,7 +472,8 @@ ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
   auto paint = [](synthetic::Image &im, const std::vector<Fill> &fills) {
     for (const Fill &f : fills)
       for (int y = f.y0; y < f.y1; y++)
-        for (int x = f.x0; x < f.x1; x++) im.row(y)[x] = f.level;
+        for (int x = f.x0; x < f.x1; x++)
+          im.row(y)[x] = f.texture ? textured(f, x, y) : f.level;
   };
   paint(left, left_fills);
   paint(right, right_fills);
@@ -530,6 +545,43 @@ void test_ambiguous_partner_refused() {
   g_assert_cmpfloat_with_epsilon(once.objects[0].raw_disparity, 10.0, 0.5);
 }
 
+// Two textured movers side by side at other depths, touching in both
+// views, are one region each; the left-most pair is the one's, the
+// right-most the other's.  Their mean is a depth where nothing is: two
+// objects are reported, each at its own disparity from its own pair.
+void test_side_by_side_divided() {
+  // B at disparity 10 on the left, A at 15 in front of it on the right.
+  const Fill b_left{80, 170, 40, 160, 120, 1},
+      a_left{170, 200, 40, 160, 150, 2};
+  const Fill b_right{70, 160, 40, 160, 120, 1},
+      a_right{155, 185, 40, 160, 150, 2};
+  const ReldispResult r = analyse_fills({b_left, a_left}, {b_right, a_right});
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  std::vector<const ReldispObject *> found;
+  for (uint32_t k = 0; k < r.n_objects; k++)
+    if (r.objects[k].valid) found.push_back(&r.objects[k]);
+  g_assert_cmpuint(found.size(), ==, 2);
+  std::sort(found.begin(), found.end(),
+            [](const ReldispObject *x, const ReldispObject *y) {
+              return x->raw_disparity < y->raw_disparity;
+            });
+  const double disparity[2] = {10.0, 15.0};
+  // Each one's box is its own mover's side of the region (B [80, 170),
+  // A [170, 200) in the left view), cut within a strip (8 px).
+  const double cut = 170.0;
+  for (int k = 0; k < 2; k++) {
+    const ReldispObject &o = *found[k];
+    g_assert_cmpfloat_with_epsilon(o.raw_disparity, disparity[k], 0.5);
+    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x1 : o.left.x0, cut, 8.0);
+    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x0 : o.left.x1,
+                                   k == 0 ? 80.0 : 200.0, 1.0);
+    // Its one pair is its own outer edge.
+    g_assert_true(k == 0 ? o.leftmost_valid && !o.rightmost_valid
+                         : o.rightmost_valid && !o.leftmost_valid);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -545,6 +597,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/unmatched-region", test_unmatched_region);
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
+  g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
   g_test_add_func("/objects/ambiguous-partner-refused",
                   test_ambiguous_partner_refused);
   return g_test_run();

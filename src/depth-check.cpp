@@ -1,0 +1,230 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+
+#include "depth-check.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdlib>
+
+namespace reldisp {
+
+namespace {
+
+// The pictures are matched reduced to about this width: a strip's
+// disparity needs only to tell movers at other depths apart, the
+// extremities themselves are measured at full resolution.
+constexpr int kReducedWidth = 320;
+// A strip's width (reduced px), and at most this many of its rows sampled.
+constexpr int kStripColumns = 4;
+constexpr int kMostRows = 16;
+// What pairing a moving pixel with a still one costs beyond the pictures'
+// difference (grey levels): a mover's pixels pair with moving pixels.
+constexpr int kStillPenalty = 20;
+// Outside the other picture, a sample pairs with nothing.
+constexpr int kOutsideCost = 64;
+// A strip needs this many moving samples to tell.
+constexpr int kLeastSamples = 12;
+// Disparities this far (reduced px) either side of the pair's are tried.
+constexpr int kSearchWindow = 16;
+// Another disparity is clearly better when the pair's costs this much
+// more.
+constexpr double kClearlyBetter = 1.15;
+// The strips looked at inward of an extremity, and how many of them must
+// tell.  The outermost strip of a trailing edge shows the background the
+// mover uncovered: a strip further in shows the mover.
+constexpr int kInwardStrips = 4;
+constexpr int kLeastTelling = 2;
+// A strip bears a pair out within this many reduced px or this fraction
+// of the disparity (the reduced match's own error is a reduced px).
+constexpr double kAgreePixels = 1.5;
+constexpr double kAgreeFraction = 0.15;
+
+double agreement(double d) {
+  return std::max(kAgreePixels, kAgreeFraction * std::fabs(d));
+}
+
+}  // namespace
+
+void DepthCheck::prepare(const StereoViews &views,
+                         const double (&thresholds)[2],
+                         const DepthSearch &search) {
+  views_ = &views;
+  thresholds_[0] = thresholds[0];
+  thresholds_[1] = thresholds[1];
+  const int width = views.left.width, height = views.left.height;
+  scale_ = std::max(2, (width + kReducedWidth / 2) / kReducedWidth);
+  const int f = scale_;
+  width_ = width / f;
+  height_ = height / f;
+  min_d_ = static_cast<int>(std::floor(search.min_disparity / f));
+  max_d_ = static_cast<int>(std::ceil(search.max_disparity / f));
+  row_offset_ = static_cast<int>(std::lround(search.vertical_offset / f));
+}
+
+// The 2x2 pixels at the middle of the reduced pixel: enough to average
+// the noise a little, and reading a few pixels instead of all of them.
+DepthCheck::Sample DepthCheck::sample(int camera, int x, int y) const {
+  const ReldispPlane &plane = camera == 0 ? views_->left : views_->right;
+  const FramePair &pair = views_->motion[camera];
+  const int px = x * scale_ + scale_ / 2 - 1;
+  const int py = y * scale_ + scale_ / 2 - 1;
+  int luma = 0, difference = 0;
+  for (int dy = 0; dy < 2; dy++) {
+    const uint8_t *picture =
+        plane.data + static_cast<ptrdiff_t>(py + dy) * plane.stride + px;
+    const uint8_t *cur = pair.cur_row(py + dy) + px;
+    const uint8_t *ref = pair.ref_row(py + dy) + px;
+    for (int dx = 0; dx < 2; dx++) {
+      luma += picture[dx];
+      difference += std::abs(cur[dx] - ref[dx]);
+    }
+  }
+  return Sample{luma / 4, difference >= 4.0 * thresholds_[camera]};
+}
+
+DepthCheck::Box DepthCheck::reduced_box(const ReldispRegion &g) const {
+  const int f = scale_;
+  Box b;
+  b.x0 = std::clamp(static_cast<int>(g.x0) / f, 0, width_);
+  b.x1 = std::clamp(static_cast<int>(std::ceil(g.x1)) / f, b.x0, width_);
+  b.y0 = std::clamp(static_cast<int>(g.y0) / f, 0, height_);
+  b.y1 = std::clamp(static_cast<int>(std::ceil(g.y1)) / f, b.y0, height_);
+  return b;
+}
+
+int DepthCheck::strip_costs(int camera, int a, const Box &box, int k0, int k1) {
+  const int n_d = k1 - k0 + 1;
+  const int row_step =
+      std::max(1, (box.y1 - box.y0 + kMostRows - 1) / kMostRows);
+  // The left view is matched at x - d, the right one at x + d; the other
+  // view's columns of the strip are read once per row into a window.
+  const int row_shift = camera == 0 ? -row_offset_ : row_offset_;
+  const int other = 1 - camera;
+  const int window = kStripColumns + n_d - 1;
+  // The window's first column: the strip's column a at the smallest
+  // disparity for the right view, the largest for the left one.
+  const int first = camera == 0 ? a - k1 : a + k0;
+  other_luma_.resize(window);
+  other_mismatch_.resize(window);
+  costs_.assign(n_d, 0u);
+  int samples = 0;
+  for (int y = box.y0; y < box.y1; y += row_step) {
+    const int oy = y + row_shift;
+    if (oy < 0 || oy >= height_) continue;
+    bool loaded = false;
+    for (int x = a; x < a + kStripColumns; x++) {
+      const Sample own = sample(camera, x, y);
+      if (!own.moving) continue;
+      if (!loaded) {
+        for (int w = 0; w < window; w++) {
+          const int ox = first + w;
+          if (ox < 0 || ox >= width_) {
+            other_luma_[w] = own.luma;
+            other_mismatch_[w] = kOutsideCost;
+            continue;
+          }
+          const Sample o = sample(other, ox, oy);
+          other_luma_[w] = o.luma;
+          other_mismatch_[w] = o.moving ? 0 : kStillPenalty;
+        }
+        loaded = true;
+      }
+      samples++;
+      // Cost i is disparity k0 + i; the left view reads the window from
+      // its right end (the largest disparity first).
+      for (int i = 0; i < n_d; i++) {
+        const int w = camera == 0 ? (x - a) + (k1 - k0 - i) : (x - a) + i;
+        costs_[i] += static_cast<uint32_t>(std::abs(own.luma - other_luma_[w]) +
+                                           other_mismatch_[w]);
+      }
+    }
+  }
+  return samples;
+}
+
+// The least cost within allowed of d (reduced px), of costs_ from k0.
+uint32_t DepthCheck::cost_near(int k0, double d, double allowed) const {
+  uint32_t best = UINT32_MAX;
+  for (size_t i = 0; i < costs_.size(); i++)
+    if (std::fabs(k0 + static_cast<double>(i) - d) <= allowed)
+      best = std::min(best, costs_[i]);
+  return best;
+}
+
+bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
+                             double disparity) {
+  if (!views_ || width_ < kStripColumns || height_ < 1) return false;
+  const Box box = reduced_box(g);
+  const double d = disparity / scale_;
+  const double allowed = agreement(d);
+  const int k0 =
+      std::max(min_d_, static_cast<int>(std::floor(d)) - kSearchWindow);
+  const int k1 =
+      std::min(max_d_, static_cast<int>(std::ceil(d)) + kSearchWindow);
+  if (k1 < k0) return false;
+  int refuting = 0;
+  for (int s = 0; s < kInwardStrips; s++) {
+    const int a = side == 0 ? box.x0 + s * kStripColumns
+                            : box.x1 - (s + 1) * kStripColumns;
+    if (a < box.x0 || a + kStripColumns > box.x1) break;
+    if (strip_costs(camera, a, box, k0, k1) < kLeastSamples) continue;
+    const uint32_t at = cost_near(k0, d, allowed);
+    uint32_t elsewhere = UINT32_MAX;
+    for (size_t i = 0; i < costs_.size(); i++)
+      if (std::fabs(k0 + static_cast<double>(i) - d) > allowed)
+        elsewhere = std::min(elsewhere, costs_[i]);
+    // One strip that shows the mover at this depth is enough to keep it.
+    if (at <= elsewhere) return false;
+    if (at >= kClearlyBetter * elsewhere) refuting++;
+  }
+  return refuting >= kLeastTelling;
+}
+
+double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
+                          double right_disparity) {
+  if (!views_ || width_ < kStripColumns || height_ < 1) return NAN;
+  const Box box = reduced_box(g);
+  const double dl = left_disparity / scale_, dr = right_disparity / scale_;
+  const double allowed_l = agreement(dl), allowed_r = agreement(dr);
+  const int k0 = std::max(
+      min_d_,
+      static_cast<int>(std::floor(std::min(dl - allowed_l, dr - allowed_r))));
+  const int k1 = std::min(
+      max_d_,
+      static_cast<int>(std::ceil(std::max(dl + allowed_l, dr + allowed_r))));
+  if (k1 < k0) return NAN;
+  // Each strip's side: +1 the left mover's disparity fits clearly better,
+  // -1 the right mover's, 0 neither.
+  const int n = (box.x1 - box.x0) / kStripColumns;
+  std::vector<int> sides(n, 0);
+  for (int s = 0; s < n; s++) {
+    const int a = box.x0 + s * kStripColumns;
+    if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1) < kLeastSamples)
+      continue;
+    const uint32_t l = cost_near(k0, dl, allowed_l);
+    const uint32_t r = cost_near(k0, dr, allowed_r);
+    if (r >= kClearlyBetter * l) sides[s] = 1;
+    if (l >= kClearlyBetter * r) sides[s] = -1;
+  }
+  // The cut that most strips stand on the right side of: the left mover's
+  // strips before it, the right mover's after it.
+  int best_cut = -1, best_score = INT_MIN, left_found = 0, right_found = 0;
+  int score = 0;
+  for (int s = 0; s < n; s++) score -= sides[s];  // cut at 0: all right
+  for (int cut = 0; cut <= n; cut++) {
+    if (score > best_score) {
+      best_score = score;
+      best_cut = cut;
+    }
+    if (cut < n) score += 2 * sides[cut];
+  }
+  for (int s = 0; s < n; s++) {
+    left_found += s < best_cut && sides[s] == 1;
+    right_found += s >= best_cut && sides[s] == -1;
+  }
+  if (left_found < kLeastTelling || right_found < kLeastTelling) return NAN;
+  return static_cast<double>((box.x0 + best_cut * kStripColumns) * scale_);
+}
+
+}  // namespace reldisp

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// Whether the pictures bear out an extremity pair's disparity where the
+// mover is: a few column strips inward of each extremity are matched in
+// the other camera's picture (a coarse block match on the moving pixels,
+// near the pair's disparity).  A pair that every strip matches better at
+// another disparity is not one edge seen twice: two movers' edges, or a
+// region joined across movers at other depths.
+
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "patch-agreement.hpp"
+#include "reldisp-core.h"
+
+namespace reldisp {
+
+// The disparities searched (px, left x - right x, picture coordinates) and
+// the rows' offset between the views (left y - right y).
+struct DepthSearch {
+  double min_disparity, max_disparity;
+  double vertical_offset;
+};
+
+class DepthCheck {
+ public:
+  // The frame's views, kept by pointer: contradicts() reads them, so they
+  // must outlive its calls.  thresholds: each camera's on the filtered
+  // difference (grey levels).
+  void prepare(const StereoViews &views, const double (&thresholds)[2],
+               const DepthSearch &search);
+
+  // Whether camera's region, inward of its extremity (side 0: the
+  // left-most, 1: the right-most), matches the other view clearly better
+  // at another disparity than at this one (px) in every strip that tells.
+  bool contradicts(int camera, int side, const ReldispRegion &region,
+                   double disparity);
+
+  // Where the left view's region, whose left-most pair is at
+  // left_disparity and right-most at right_disparity (px, too far apart
+  // for one mover: two movers side by side), passes from the one to the
+  // other: a column (px), or NaN when the strips do not show both.
+  double divide(const ReldispRegion &region, double left_disparity,
+                double right_disparity);
+
+ private:
+  // A coarse sample of camera's picture at reduced (x, y): the mean of a
+  // few pixels, and whether they move.
+  struct Sample {
+    int luma;
+    bool moving;
+  };
+  Sample sample(int camera, int x, int y) const;
+  // A region's box in reduced px, inside the picture.
+  struct Box {
+    int x0, x1, y0, y1;
+  };
+  Box reduced_box(const ReldispRegion &g) const;
+  // The costs (costs_[i] for disparity k0 + i, reduced px) of camera's
+  // strip of reduced columns [a, a + kStripColumns) over box's rows against
+  // the other view; returns the moving samples they sum.
+  int strip_costs(int camera, int a, const Box &box, int k0, int k1);
+  uint32_t cost_near(int k0, double d, double allowed) const;
+
+  const StereoViews *views_ = nullptr;
+  double thresholds_[2] = {0.0, 0.0};
+  int scale_ = 2;
+  int width_ = 0, height_ = 0;  // reduced
+  int row_offset_ = 0;  // reduced rows: right row = left row - row_offset_
+  int min_d_ = 0, max_d_ = 0;  // reduced px
+  std::vector<int> other_luma_;
+  std::vector<int> other_mismatch_;
+  std::vector<uint32_t> costs_;
+};
+
+}  // namespace reldisp

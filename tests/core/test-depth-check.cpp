@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// The depth check inward of an extremity: a textured mover bears out its
+// own disparity and refutes one it is not at.
+
+#include <glib.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "depth-check.hpp"
+
+namespace {
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 200;
+
+// A fixed pseudo-random texture, the same wherever it is drawn.
+uint8_t texture(int x, int y, int seed) {
+  uint32_t h = static_cast<uint32_t>(x) * 73856093u ^
+               static_cast<uint32_t>(y) * 19349663u ^
+               static_cast<uint32_t>(seed) * 83492791u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return static_cast<uint8_t>(40 + h % 170);
+}
+
+struct Views {
+  std::vector<uint8_t> before, left, right;
+  reldisp::StereoViews views;
+};
+
+// A still textured wall far away (disparity 0) and, in front of it, a
+// textured bar over columns [x0, x0 + width) of the left view at
+// disparity, absent from the reference frames: all of it moves.
+void draw(Views &v, int x0, int width, int disparity) {
+  const size_t n = static_cast<size_t>(kWidth) * kHeight;
+  v.before.resize(n);
+  for (int y = 0; y < kHeight; y++)
+    for (int x = 0; x < kWidth; x++)
+      v.before[static_cast<size_t>(y) * kWidth + x] = texture(x, y, 1);
+  v.left = v.before;
+  v.right = v.before;
+  for (int y = 40; y < 160; y++)
+    for (int u = 0; u < width; u++) {
+      const uint8_t value = texture(u, y, 2);
+      v.left[static_cast<size_t>(y) * kWidth + x0 + u] = value;
+      v.right[static_cast<size_t>(y) * kWidth + x0 - disparity + u] = value;
+    }
+  const ReldispPlane l{v.left.data(), kWidth, kHeight, kWidth};
+  const ReldispPlane r{v.right.data(), kWidth, kHeight, kWidth};
+  const reldisp::FramePair ml{v.left.data(), kWidth, v.before.data(),
+                              kWidth,        kWidth, kHeight};
+  const reldisp::FramePair mr{v.right.data(), kWidth, v.before.data(),
+                              kWidth,         kWidth, kHeight};
+  v.views = reldisp::StereoViews{l, r, {ml, mr}};
+}
+
+ReldispRegion region(double x0, double x1) {
+  ReldispRegion g = {};
+  g.x0 = x0;
+  g.x1 = x1;
+  g.y0 = 40;
+  g.y1 = 160;
+  g.object = -1;
+  return g;
+}
+
+void test_refutes_only_other_depths() {
+  Views v;
+  draw(v, 150, 50, 10);
+  reldisp::DepthCheck check;
+  const double thresholds[2] = {4.0, 4.0};
+  check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  const ReldispRegion left = region(150, 200), right = region(140, 190);
+  for (int side = 0; side < 2; side++) {
+    // At its own disparity, in either view and at either extremity.
+    g_assert_false(check.contradicts(RELDISP_CAMERA_LEFT, side, left, 10.0));
+    g_assert_false(check.contradicts(RELDISP_CAMERA_RIGHT, side, right, 10.0));
+    // Within the reduced match's own error.
+    g_assert_false(check.contradicts(RELDISP_CAMERA_LEFT, side, left, 11.5));
+    // Two movers' edges paired: far from where the bar is.
+    g_assert_true(check.contradicts(RELDISP_CAMERA_LEFT, side, left, 30.0));
+    g_assert_true(check.contradicts(RELDISP_CAMERA_RIGHT, side, right, 30.0));
+    g_assert_true(check.contradicts(RELDISP_CAMERA_LEFT, side, left, -4.0));
+  }
+}
+
+// Without views prepared, or with a region too narrow for a strip, the
+// check has no evidence and refutes nothing.
+void test_no_evidence_refutes_nothing() {
+  reldisp::DepthCheck unprepared;
+  g_assert_false(
+      unprepared.contradicts(RELDISP_CAMERA_LEFT, 0, region(150, 200), 30.0));
+  Views v;
+  draw(v, 150, 6, 10);
+  reldisp::DepthCheck check;
+  const double thresholds[2] = {4.0, 4.0};
+  check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  g_assert_false(
+      check.contradicts(RELDISP_CAMERA_LEFT, 0, region(150, 156), 30.0));
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  g_test_init(&argc, &argv, nullptr);
+  g_test_add_func("/depth-check/refutes-only-other-depths",
+                  test_refutes_only_other_depths);
+  g_test_add_func("/depth-check/no-evidence-refutes-nothing",
+                  test_no_evidence_refutes_nothing);
+  return g_test_run();
+}
