@@ -15,9 +15,16 @@ namespace {
 // disparity needs only to tell movers at other depths apart, the
 // extremities themselves are measured at full resolution.
 constexpr int kReducedWidth = 320;
-// A strip's width (reduced px), and at most this many of its rows sampled.
+// A strip's width (reduced px).  A pair's check matches every row of its
+// strips: the extremity of a tall region (a walker and the floor's
+// shadows) may be a hand a few rows high, and the tape's repeating stripes
+// tell their depth only over all of them (with 16 or 64 rows sampled
+// across the box, a pair of the crowd's 20 s is off by more than 5 px).
+// Cutting a region matches strips all across it, and samples at most
+// kMostCutRows rows of each: nearly as good (13 objects of the crowd off
+// by more than 1 px in 20 s, against 12 over every row) at less cost.
 constexpr int kStripColumns = 4;
-constexpr int kMostRows = 16;
+constexpr int kMostCutRows = 64;
 // What pairing a moving pixel with a still one costs beyond the pictures'
 // difference (grey levels): a mover's pixels pair with moving pixels.
 constexpr int kStillPenalty = 20;
@@ -40,6 +47,11 @@ constexpr int kLeastTelling = 2;
 constexpr double kAgreePixels = 1.5;
 constexpr double kAgreeFraction = 0.15;
 
+// A cached sample: the frame it was read in above kSampleBits, whether it
+// moves (bit 8) and its luma (bits 0-7).
+constexpr int kSampleBits = 9;
+constexpr uint32_t kFramesCached = 1u << (32 - kSampleBits);
+
 double agreement(double d) {
   return std::max(kAgreePixels, kAgreeFraction * std::fabs(d));
 }
@@ -60,11 +72,30 @@ void DepthCheck::prepare(const StereoViews &views,
   min_d_ = static_cast<int>(std::floor(search.min_disparity / f));
   max_d_ = static_cast<int>(std::ceil(search.max_disparity / f));
   row_offset_ = static_cast<int>(std::lround(search.vertical_offset / f));
+  // A new frame: every cached sample is stale.  The cache is cleared only
+  // when its size changes or the frame count wraps, not each frame.
+  const size_t size = static_cast<size_t>(width_) * height_;
+  if (++frame_ >= kFramesCached || cache_[0].size() != size) {
+    frame_ = 1;
+    for (std::vector<uint32_t> &c : cache_) c.assign(size, 0u);
+  }
+}
+
+// The strips' windows in the other view overlap: each sample is read once
+// a frame.
+DepthCheck::Sample DepthCheck::sample(int camera, int x, int y) {
+  uint32_t &cached = cache_[camera][static_cast<size_t>(y) * width_ + x];
+  if (cached >> kSampleBits != frame_) {
+    const Sample s = read_sample(camera, x, y);
+    cached = frame_ << kSampleBits | static_cast<uint32_t>(s.moving) << 8 |
+             static_cast<uint32_t>(s.luma);
+  }
+  return Sample{static_cast<int>(cached & 0xff), ((cached >> 8) & 1) != 0};
 }
 
 // The 2x2 pixels at the middle of the reduced pixel: enough to average
 // the noise a little, and reading a few pixels instead of all of them.
-DepthCheck::Sample DepthCheck::sample(int camera, int x, int y) const {
+DepthCheck::Sample DepthCheck::read_sample(int camera, int x, int y) const {
   const ReldispPlane &plane = camera == 0 ? views_->left : views_->right;
   const FramePair &pair = views_->motion[camera];
   const int px = x * scale_ + scale_ / 2 - 1;
@@ -93,10 +124,9 @@ DepthCheck::Box DepthCheck::reduced_box(const ReldispRegion &g) const {
   return b;
 }
 
-int DepthCheck::strip_costs(int camera, int a, const Box &box, int k0, int k1) {
+int DepthCheck::strip_costs(int camera, int a, const Box &box, int k0, int k1,
+                            int row_step) {
   const int n_d = k1 - k0 + 1;
-  const int row_step =
-      std::max(1, (box.y1 - box.y0 + kMostRows - 1) / kMostRows);
   // The left view is matched at x - d, the right one at x + d; the other
   // view's columns of the strip are read once per row into a window.
   const int row_shift = camera == 0 ? -row_offset_ : row_offset_;
@@ -168,7 +198,7 @@ bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
     const int a = side == 0 ? box.x0 + s * kStripColumns
                             : box.x1 - (s + 1) * kStripColumns;
     if (a < box.x0 || a + kStripColumns > box.x1) break;
-    if (strip_costs(camera, a, box, k0, k1) < kLeastSamples) continue;
+    if (strip_costs(camera, a, box, k0, k1, 1) < kLeastSamples) continue;
     const uint32_t at = cost_near(k0, d, allowed);
     uint32_t elsewhere = UINT32_MAX;
     for (size_t i = 0; i < costs_.size(); i++)
@@ -197,10 +227,13 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   // Each strip's side: +1 the left mover's disparity fits clearly better,
   // -1 the right mover's, 0 neither.
   const int n = (box.x1 - box.x0) / kStripColumns;
+  const int row_step =
+      std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
   std::vector<int> sides(n, 0);
   for (int s = 0; s < n; s++) {
     const int a = box.x0 + s * kStripColumns;
-    if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1) < kLeastSamples)
+    if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1, row_step) <
+        kLeastSamples)
       continue;
     const uint32_t l = cost_near(k0, dl, allowed_l);
     const uint32_t r = cost_near(k0, dr, allowed_r);

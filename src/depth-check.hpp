@@ -27,8 +27,9 @@ struct DepthSearch {
 class DepthCheck {
  public:
   // The frame's views, kept by pointer: contradicts() reads them, so they
-  // must outlive its calls.  thresholds: each camera's on the filtered
-  // difference (grey levels).
+  // must outlive its calls.  Once a frame: the samples read are kept until
+  // the next call.  thresholds: each camera's on the filtered difference
+  // (grey levels).
   void prepare(const StereoViews &views, const double (&thresholds)[2],
                const DepthSearch &search);
 
@@ -52,16 +53,19 @@ class DepthCheck {
     int luma;
     bool moving;
   };
-  Sample sample(int camera, int x, int y) const;
+  Sample sample(int camera, int x, int y);
+  Sample read_sample(int camera, int x, int y) const;
   // A region's box in reduced px, inside the picture.
   struct Box {
     int x0, x1, y0, y1;
   };
   Box reduced_box(const ReldispRegion &g) const;
   // The costs (costs_[i] for disparity k0 + i, reduced px) of camera's
-  // strip of reduced columns [a, a + kStripColumns) over box's rows against
-  // the other view; returns the moving samples they sum.
-  int strip_costs(int camera, int a, const Box &box, int k0, int k1);
+  // strip of reduced columns [a, a + kStripColumns) over every row_step-th
+  // row of box against the other view; returns the moving samples they
+  // sum.
+  int strip_costs(int camera, int a, const Box &box, int k0, int k1,
+                  int row_step);
   uint32_t cost_near(int k0, double d, double allowed) const;
 
   const StereoViews *views_ = nullptr;
@@ -70,6 +74,9 @@ class DepthCheck {
   int width_ = 0, height_ = 0;  // reduced
   int row_offset_ = 0;  // reduced rows: right row = left row - row_offset_
   int min_d_ = 0, max_d_ = 0;  // reduced px
+  // Per camera, the samples read this frame (depth-check.cpp).
+  std::vector<uint32_t> cache_[2];
+  uint32_t frame_ = 0;
   std::vector<int> other_luma_;
   std::vector<int> other_mismatch_;
   std::vector<uint32_t> costs_;

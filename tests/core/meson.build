@@ -20,7 +20,8 @@ core_suites = {
     'side-by-side-divided',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
-    'no-gross-errors', 'truth', 'tape-joins-nothing', 'lone-tape-is-a-region',
+    'no-gross-errors', 'crowd-no-gross-pairs', 'truth', 'tape-joins-nothing',
+    'lone-tape-is-a-region',
   ]],
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
@@ -30,7 +31,8 @@ core_suites = {
     'barrel-lens', 'lens-needs-hfov', 'blocky-noise', 'agreement-bounds',
   ]],
   'depth-check' : ['test-depth-check.cpp', 60, [
-    'refutes-only-other-depths', 'no-evidence-refutes-nothing',
+    'refutes-only-other-depths', 'each-frame-read-anew',
+    'no-evidence-refutes-nothing',
   ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',

@@ -33,6 +33,22 @@ void test_no_gross_errors() {
   }
 }
 
+// The crowd's other targets are not met yet (docs/limitations.md), but no
+// pair it reports may be a wrong partner: a figure's edge joined to
+// another's, the tape's to a figure's.
+void test_crowd_no_gross_pairs() {
+  const pair_check::Tally tally =
+      pair_check::play(RELDISP_SCENARIO_CROWD, 10.0);
+  g_test_message(
+      "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
+      "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
+      tally.frames, tally.objects_per_frame(), tally.pairs, tally.off_1px,
+      tally.off_5px, tally.objects_off_1px, tally.objects_off_5px);
+  g_assert_cmpint(tally.pairs, >, 300);
+  g_assert_cmpint(tally.off_5px, ==, 0);
+  g_assert_cmpint(tally.objects_off_5px, ==, 0);
+}
+
 void test_crowd_truth() {
   ReldispSceneParams p;
   reldisp_scene_params_init_defaults(&p);
@@ -173,6 +189,7 @@ void test_lone_tape_is_a_region() {
 int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/crowd/no-gross-errors", test_no_gross_errors);
+  g_test_add_func("/crowd/crowd-no-gross-pairs", test_crowd_no_gross_pairs);
   g_test_add_func("/crowd/truth", test_crowd_truth);
   g_test_add_func("/crowd/tape-joins-nothing", test_tape_joins_nothing);
   g_test_add_func("/crowd/lone-tape-is-a-region", test_lone_tape_is_a_region);

@@ -87,6 +87,25 @@ void test_refutes_only_other_depths() {
   }
 }
 
+// One check prepared frame after frame reads each frame's pictures, not
+// what it read of the one before.
+void test_each_frame_read_anew() {
+  reldisp::DepthCheck check;
+  const double thresholds[2] = {4.0, 4.0};
+  const ReldispRegion left = region(150, 200);
+  Views near_frame;
+  draw(near_frame, 150, 50, 10);
+  check.prepare(near_frame.views, thresholds,
+                reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  g_assert_true(check.contradicts(RELDISP_CAMERA_LEFT, 0, left, 30.0));
+  Views far_frame;
+  draw(far_frame, 150, 50, 30);
+  check.prepare(far_frame.views, thresholds,
+                reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  g_assert_false(check.contradicts(RELDISP_CAMERA_LEFT, 0, left, 30.0));
+  g_assert_true(check.contradicts(RELDISP_CAMERA_LEFT, 0, left, 10.0));
+}
+
 // Without views prepared, or with a region too narrow for a strip, the
 // check has no evidence and refutes nothing.
 void test_no_evidence_refutes_nothing() {
@@ -108,6 +127,8 @@ int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/depth-check/refutes-only-other-depths",
                   test_refutes_only_other_depths);
+  g_test_add_func("/depth-check/each-frame-read-anew",
+                  test_each_frame_read_anew);
   g_test_add_func("/depth-check/no-evidence-refutes-nothing",
                   test_no_evidence_refutes_nothing);
   return g_test_run();
