@@ -27,16 +27,17 @@ constexpr double kFps = 30.0;
 // span still belong to it.
 constexpr double kColumnMargin = 12.0;
 
-// The least |d - truth| over what moves at left-view column x: the figures
-// whose span holds x (their centre and extremity disparities; the shadow's
-// depth is in the extremities) and the tape.  Infinite when nothing is
-// there: an object that is not there.
-inline double pair_error_at(const ReldispSceneTruth &t, double x, double d) {
+// The least |d - truth| over what moves at left-view columns [x0, x1]:
+// the figures whose span meets them (their centre and extremity
+// disparities; the shadow's depth is in the extremities) and the tape.
+// Infinite when nothing is there: an object that is not there.
+inline double error_over(const ReldispSceneTruth &t, double x0, double x1,
+                         double d) {
   double best = INFINITY;
   for (int k = 0; k < t.n_figures; k++) {
     const ReldispFigureTruth &f = t.figures[k];
-    if (x < f.leftmost_x[RELDISP_CAMERA_LEFT] - kColumnMargin ||
-        x > f.rightmost_x[RELDISP_CAMERA_LEFT] + kColumnMargin)
+    if (x1 < f.leftmost_x[RELDISP_CAMERA_LEFT] - kColumnMargin ||
+        x0 > f.rightmost_x[RELDISP_CAMERA_LEFT] + kColumnMargin)
       continue;
     for (double truth :
          {f.disparity, f.leftmost_disparity, f.rightmost_disparity})
@@ -47,33 +48,18 @@ inline double pair_error_at(const ReldispSceneTruth &t, double x, double d) {
   return best;
 }
 
-// A pair may come from the frame or from its reference: it is as right as
-// it is for either instant.
+// A pair at column x may come from the frame or from its reference: it is
+// as right as it is for either instant.
 inline double pair_error(const ReldispSceneTruth *t, double x, double d) {
-  return std::min(pair_error_at(t[0], x, d), pair_error_at(t[1], x, d));
+  return std::min(error_over(t[0], x, x, d), error_over(t[1], x, x, d));
 }
 
-// The least |d - truth| for an object whose left-view box is [x0, x1]:
-// over the figures whose span meets the box, at the frame's instant or the
-// reference's, and the tape.  An object between two figures' disparities
-// (the mean of one figure's pair and another's) is near neither.
+// An object whose left-view box is [x0, x1], at either instant.  An object
+// between two figures' disparities (the mean of one figure's pair and
+// another's) is near neither.
 inline double object_error(const ReldispSceneTruth *t, double x0, double x1,
                            double d) {
-  double best = INFINITY;
-  for (int i = 0; i < 2; i++) {
-    for (int k = 0; k < t[i].n_figures; k++) {
-      const ReldispFigureTruth &f = t[i].figures[k];
-      if (x1 < f.leftmost_x[RELDISP_CAMERA_LEFT] - kColumnMargin ||
-          x0 > f.rightmost_x[RELDISP_CAMERA_LEFT] + kColumnMargin)
-        continue;
-      for (double truth :
-           {f.disparity, f.leftmost_disparity, f.rightmost_disparity})
-        best = std::min(best, std::fabs(d - truth));
-    }
-    if (t[i].band_disparity > 0.0)
-      best = std::min(best, std::fabs(d - t[i].band_disparity));
-  }
-  return best;
+  return std::min(error_over(t[0], x0, x1, d), error_over(t[1], x0, x1, d));
 }
 
 struct Tally {

@@ -17,16 +17,22 @@
 
 namespace {
 
+// Ten seconds of a scenario, tallied, the tally printed.
+pair_check::Tally play_reported(ReldispScenario s) {
+  g_test_message("scenario %d:", static_cast<int>(s));
+  const pair_check::Tally tally = pair_check::play(s, 10.0);
+  g_test_message(
+      "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
+      "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
+      tally.frames, tally.objects_per_frame(), tally.pairs, tally.off_1px,
+      tally.off_5px, tally.objects_off_1px, tally.objects_off_5px);
+  return tally;
+}
+
 void test_no_gross_errors() {
   for (ReldispScenario s : {RELDISP_SCENARIO_WALK, RELDISP_SCENARIO_STAND,
                             RELDISP_SCENARIO_TWO, RELDISP_SCENARIO_CROSS}) {
-    g_test_message("scenario %d:", static_cast<int>(s));
-    const pair_check::Tally tally = pair_check::play(s, 10.0);
-    g_test_message(
-        "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
-        "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
-        tally.frames, tally.objects_per_frame(), tally.pairs, tally.off_1px,
-        tally.off_5px, tally.objects_off_1px, tally.objects_off_5px);
+    const pair_check::Tally tally = play_reported(s);
     g_assert_cmpint(tally.pairs, >, 200);
     // A pair off by more than 5 px from everything at its column.
     g_assert_cmpint(tally.off_5px, ==, 0);
@@ -37,13 +43,7 @@ void test_no_gross_errors() {
 // pair it reports may be a wrong partner: a figure's edge joined to
 // another's, the tape's to a figure's.
 void test_crowd_no_gross_pairs() {
-  const pair_check::Tally tally =
-      pair_check::play(RELDISP_SCENARIO_CROWD, 10.0);
-  g_test_message(
-      "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
-      "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
-      tally.frames, tally.objects_per_frame(), tally.pairs, tally.off_1px,
-      tally.off_5px, tally.objects_off_1px, tally.objects_off_5px);
+  const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD);
   g_assert_cmpint(tally.pairs, >, 300);
   g_assert_cmpint(tally.off_5px, ==, 0);
   g_assert_cmpint(tally.objects_off_5px, ==, 0);
