@@ -21,10 +21,14 @@ constexpr int kReducedWidth = 320;
 // tell their depth only over all of them (with 16 or 64 rows sampled
 // across the box, a pair of the crowd's 20 s is off by more than 5 px).
 // Cutting a region matches strips all across it, and samples at most
-// kMostCutRows rows of each: nearly as good (13 objects of the crowd off
-// by more than 1 px in 20 s, against 12 over every row) at less cost.
+// kMostCutRows rows of each.  More rows find more cuts (13 objects of the
+// crowd off by more than 1 px in 20 s with 64 rows, 21 with 16), but
+// before the cameras' time offset is known a walker's swinging limbs part
+// its two pairs too, and more cuts leave the offset's estimator fewer
+// two-sided objects to learn from (known after 18 s instead of 10 in
+// core/timing/skew-estimated with 64 rows).
 constexpr int kStripColumns = 4;
-constexpr int kMostCutRows = 64;
+constexpr int kMostCutRows = 16;
 // What pairing a moving pixel with a still one costs beyond the pictures'
 // difference (grey levels): a mover's pixels pair with moving pixels.
 constexpr int kStillPenalty = 20;
