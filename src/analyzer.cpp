@@ -334,8 +334,12 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
       }
     }
   }
-  result->skew_ns = a->tracker.update(p, width, timestamp, times,
-                                      result->objects, n, result->alignment);
+  bool doubtful[RELDISP_MAX_OBJECTS];
+  for (uint32_t k = 0; k < n; k++)
+    doubtful[k] = evidence[k] < kDoubtfulEvidence;
+  result->skew_ns =
+      a->tracker.update(p, width, timestamp, times, result->objects, doubtful,
+                        n, result->alignment);
   // The pairs are final once the timing correction has refused its own.
   for (uint32_t k = 0; k < n; k++)
     result->objects[k].confidence =

@@ -177,13 +177,21 @@ int DepthCheck::strip_costs(int camera, int a, const Box &box, int k0, int k1,
   return samples;
 }
 
-// The least cost within allowed of d (reduced px), of costs_ from k0.
-uint32_t DepthCheck::cost_near(int k0, double d, double allowed) const {
+// The least cost of costs_ (from k0) within allowed of d (reduced px), or
+// beyond it.
+uint32_t DepthCheck::least_cost(int k0, double d, double allowed,
+                                bool near) const {
   uint32_t best = UINT32_MAX;
   for (size_t i = 0; i < costs_.size(); i++)
-    if (std::fabs(k0 + static_cast<double>(i) - d) <= allowed)
+    if ((std::fabs(k0 + static_cast<double>(i) - d) <= allowed) == near)
       best = std::min(best, costs_[i]);
   return best;
+}
+
+bool DepthCheck::search_window(double lo, double hi, int &k0, int &k1) const {
+  k0 = std::max(min_d_, static_cast<int>(std::floor(lo)));
+  k1 = std::min(max_d_, static_cast<int>(std::ceil(hi)));
+  return k1 >= k0;
 }
 
 bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
@@ -192,22 +200,17 @@ bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
   const Box box = reduced_box(g);
   const double d = disparity / scale_;
   const double allowed = agreement(d);
-  const int k0 =
-      std::max(min_d_, static_cast<int>(std::floor(d)) - kSearchWindow);
-  const int k1 =
-      std::min(max_d_, static_cast<int>(std::ceil(d)) + kSearchWindow);
-  if (k1 < k0) return false;
+  int k0, k1;
+  if (!search_window(d - kSearchWindow, d + kSearchWindow, k0, k1))
+    return false;
   int refuting = 0;
   for (int s = 0; s < kInwardStrips; s++) {
     const int a = side == 0 ? box.x0 + s * kStripColumns
                             : box.x1 - (s + 1) * kStripColumns;
     if (a < box.x0 || a + kStripColumns > box.x1) break;
     if (strip_costs(camera, a, box, k0, k1, 1) < kLeastSamples) continue;
-    const uint32_t at = cost_near(k0, d, allowed);
-    uint32_t elsewhere = UINT32_MAX;
-    for (size_t i = 0; i < costs_.size(); i++)
-      if (std::fabs(k0 + static_cast<double>(i) - d) > allowed)
-        elsewhere = std::min(elsewhere, costs_[i]);
+    const uint32_t at = least_cost(k0, d, allowed, true);
+    const uint32_t elsewhere = least_cost(k0, d, allowed, false);
     // One strip that shows the mover at this depth is enough to keep it.
     if (at <= elsewhere) return false;
     if (at >= kClearlyBetter * elsewhere) refuting++;
@@ -221,13 +224,10 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   const Box box = reduced_box(g);
   const double dl = left_disparity / scale_, dr = right_disparity / scale_;
   const double allowed_l = agreement(dl), allowed_r = agreement(dr);
-  const int k0 = std::max(
-      min_d_,
-      static_cast<int>(std::floor(std::min(dl - allowed_l, dr - allowed_r))));
-  const int k1 = std::min(
-      max_d_,
-      static_cast<int>(std::ceil(std::max(dl + allowed_l, dr + allowed_r))));
-  if (k1 < k0) return NAN;
+  int k0, k1;
+  if (!search_window(std::min(dl - allowed_l, dr - allowed_r),
+                     std::max(dl + allowed_l, dr + allowed_r), k0, k1))
+    return NAN;
   // Each strip's side: +1 the left mover's disparity fits clearly better,
   // -1 the right mover's, 0 neither.
   const int n = (box.x1 - box.x0) / kStripColumns;
@@ -239,8 +239,8 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
     if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1, row_step) <
         kLeastSamples)
       continue;
-    const uint32_t l = cost_near(k0, dl, allowed_l);
-    const uint32_t r = cost_near(k0, dr, allowed_r);
+    const uint32_t l = least_cost(k0, dl, allowed_l, true);
+    const uint32_t r = least_cost(k0, dr, allowed_r, true);
     if (r >= kClearlyBetter * l) sides[s] = 1;
     if (l >= kClearlyBetter * r) sides[s] = -1;
   }

@@ -66,7 +66,10 @@ class DepthCheck {
   // sum.
   int strip_costs(int camera, int a, const Box &box, int k0, int k1,
                   int row_step);
-  uint32_t cost_near(int k0, double d, double allowed) const;
+  uint32_t least_cost(int k0, double d, double allowed, bool near) const;
+  // The disparities [k0, k1] (reduced px) searched for [lo, hi], within
+  // the search range; false when none is.
+  bool search_window(double lo, double hi, int &k0, int &k1) const;
 
   const StereoViews *views_ = nullptr;
   double thresholds_[2] = {0.0, 0.0};

@@ -58,6 +58,17 @@ constexpr double kEstimatorSkewScale = 0.025;
 // A track not seen for this long has left (or stopped moving).
 constexpr double kTrackLifetimeSeconds = 2.5;
 
+// A mover does not change depth by more than the disparity gate in a
+// frame.  A valid object over most of the columns of a track seen this
+// many frames running (and last frame), whose disparity the gate refuses,
+// is a misread (an arm at the end of its swing moving in one view only,
+// so each view's extremity is another part of the body) or a new mover in
+// front: for this frame it is refused rather than reported.  Its new
+// track carries on, so a real new mover is reported from the next frame.
+constexpr uint32_t kSettledTrackAge = 5;
+constexpr double kSameMoverColumns = 0.6;
+constexpr double kDoubtfulGateFraction = 0.05;
+
 // How far an unseen track's object may have gone, per second unseen, as a
 // fraction of the frame width: a hidden mover comes out elsewhere.
 constexpr double kCoastingReach = 0.25;
@@ -75,6 +86,9 @@ constexpr double kWidthSlack = 0.01;
 // The most one view's width may differ from the other's, as a fraction of
 // the wider one (with kWidthSlackPixels).
 constexpr double kLargestWidthChange = 0.5;
+// Regions narrower than this (px) are paired only as pieces of a wider
+// whole.
+constexpr double kNarrowestMatched = 3.0;
 // Views exposed apart in time: a walker's sides move at their own speeds
 // (a leg swings forward at twice the body's), so its width changes by up to
 // this fraction per second (a walker 2 m away: 1.4 widths/s at a stride's
@@ -223,6 +237,9 @@ double pair_gain(const ReldispParams &params, double max_disparity,
   // right-most disparities differ only by its depth extent, a fraction of
   // its distance and so of its disparity.
   const double lw = l.x1 - l.x0, rw = r.x1 - r.x0;
+  // A sliver (an edge moving less than a pixel) has no shape to tell its
+  // partner by: any other sliver on its rows fits it as well.
+  if (!clipped && std::min(lw, rw) < kNarrowestMatched) return 0.0;
   const double wider = std::max(1.0, std::max(lw, rw));
   // Never more than a fraction of the object's own width: a speck 20 px
   // wide is not 20 px deeper on one side.
@@ -693,8 +710,8 @@ void ObjectTracker::skews(const ReldispParams &params,
 
 int64_t ObjectTracker::update(const ReldispParams &params, int width,
                               int64_t timestamp, const ExposureTimes &times,
-                              ReldispObject *objects, uint32_t n_objects,
-                              ReldispAlignment &alignment) {
+                              ReldispObject *objects, const bool *doubtful,
+                              uint32_t n_objects, ReldispAlignment &alignment) {
   // By the timestamps alone, and as used.
   const double stamped[2] = {times.current[1] - times.current[0],
                              times.reference[1] - times.reference[0]};
@@ -744,6 +761,9 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
     uint32_t object;
   };
   std::vector<Candidate> candidates;
+  // Per object, a settled track over its columns whose disparity gate
+  // refused it, or -1.
+  std::vector<int> jumped_from(n_objects, -1);
   for (size_t i = 0; i < tracks_.size(); i++) {
     const Track &t = tracks_[i];
     for (uint32_t k = 0; k < n_objects; k++) {
@@ -780,7 +800,20 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
                          std::max(std::fabs(md), std::fabs(t.disparity))) +
             turn;
         const double dd = std::fabs(md - t.disparity);
-        if (dd > gate_d) continue;
+        const bool settled = t.age >= kSettledTrackAge && t.missed == 0;
+        const double doubt_gate =
+            std::max(kDisparityGatePixels,
+                     kDoubtfulGateFraction * std::fabs(t.disparity)) +
+            turn;
+        if (settled && doubtful[k] && objects[k].valid && dd > doubt_gate &&
+            shared >= kSameMoverColumns * std::max(m.w, t.width))
+          jumped_from[k] = static_cast<int>(i);
+        if (dd > gate_d) {
+          if (settled && objects[k].valid &&
+              shared >= kSameMoverColumns * std::max(m.w, t.width))
+            jumped_from[k] = static_cast<int>(i);
+          continue;
+        }
         cost += dd / gate_d;
       }
       cost += 0.5 * std::fabs(m.h - t.height) /
@@ -799,6 +832,15 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
     if (track_taken[c.track] || track_of[c.object] >= 0) continue;
     track_taken[c.track] = true;
     track_of[c.object] = static_cast<int>(c.track);
+  }
+  // An object that jumped off the settled track it took, or that no other
+  // object took, is refused.
+  for (uint32_t k = 0; k < n_objects; k++) {
+    const int from = jumped_from[k];
+    if (from < 0 || (track_of[k] != from && track_taken[from])) continue;
+    ReldispObject &o = objects[k];
+    o.valid = o.leftmost_valid = o.rightmost_valid = 0;
+    measure_pairs(params, width, o);
   }
 
   for (size_t i = 0; i < tracks_.size(); i++)

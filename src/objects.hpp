@@ -101,7 +101,8 @@ class ObjectTracker {
   // the skew used between the current frames, ns.
   int64_t update(const ReldispParams &params, int width, int64_t timestamp,
                  const ExposureTimes &times, ReldispObject *objects,
-                 uint32_t n_objects, ReldispAlignment &alignment);
+                 const bool *doubtful, uint32_t n_objects,
+                 ReldispAlignment &alignment);
 
  private:
   // One view's extremities of a track as last seen, and their mean speed

@@ -17,7 +17,7 @@ core_suites = {
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
-    'side-by-side-divided',
+    'side-by-side-divided', 'sliver-not-paired', 'depth-jump-refused',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'truth', 'tape-joins-nothing',

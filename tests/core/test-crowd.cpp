@@ -17,10 +17,10 @@
 
 namespace {
 
-// Ten seconds of a scenario, tallied, the tally printed.
-pair_check::Tally play_reported(ReldispScenario s) {
-  g_test_message("scenario %d:", static_cast<int>(s));
-  const pair_check::Tally tally = pair_check::play(s, 10.0);
+// Some seconds of a scenario, tallied, the tally printed.
+pair_check::Tally play_reported(ReldispScenario s, double seconds = 10.0) {
+  g_test_message("scenario %d, %.0f s:", static_cast<int>(s), seconds);
+  const pair_check::Tally tally = pair_check::play(s, seconds);
   g_test_message(
       "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
       "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
@@ -32,7 +32,10 @@ pair_check::Tally play_reported(ReldispScenario s) {
 void test_no_gross_errors() {
   for (ReldispScenario s : {RELDISP_SCENARIO_WALK, RELDISP_SCENARIO_STAND,
                             RELDISP_SCENARIO_TWO, RELDISP_SCENARIO_CROSS}) {
-    const pair_check::Tally tally = play_reported(s);
+    // The walk for 20 s: its arms reach the ends of their swings where
+    // one view sees them move and the other does not (12.2 s, 17.9 s).
+    const pair_check::Tally tally =
+        play_reported(s, s == RELDISP_SCENARIO_WALK ? 20.0 : 10.0);
     g_assert_cmpint(tally.pairs, >, 200);
     // A pair off by more than 5 px from everything at its column.
     g_assert_cmpint(tally.off_5px, ==, 0);

@@ -263,7 +263,12 @@ void test_smoothing() {
       "walk: frame-to-frame jitter %.3f px raw, %.3f px smoothed "
       "(%.2fx down)",
       ja, jb, ja / jb);
-  g_assert_cmpfloat(ja / jb, >=, 2.0);
+  // Most of what the filter takes out is the raw value's rare misreads (a
+  // frame a few px off); the fewer the analyzer lets through, the less
+  // there is to take out, so the smoothed jitter is held to an amount and
+  // the filter to a share of the raw jitter.
+  g_assert_cmpfloat(jb, <=, 0.4);
+  g_assert_cmpfloat(ja / jb, >=, 1.8);
   // The raw value is kept beside the smoothed one.
   int smoothed = 0;
   for (const Frame &f : b.frames)
@@ -462,31 +467,52 @@ uint8_t textured(const Fill &f, int x, int y) {
       std::clamp(f.level - 50 + static_cast<int>(h % 100), 0, 255));
 }
 
-ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
-                            const std::vector<Fill> &right_fills) {
+// One frame's fills per view.
+struct FilledFrame {
+  std::vector<Fill> left, right;
+};
+
+// Each frame drawn on a flat picture and analysed in turn, 30 a second,
+// after a first frame with nothing on it; the results of all but that one.
+std::vector<ReldispResult> analyse_frames(
+    const std::vector<FilledFrame> &frames) {
   const int w = 320, h = 200;
-  synthetic::Image before(w, h), left(w, h), right(w, h);
-  synthetic::render(before, nullptr, 60, {0, 0, 0, 0}, nullptr, 0);
-  left = before;
-  right = before;
-  auto paint = [](synthetic::Image &im, const std::vector<Fill> &fills) {
+  synthetic::Image flat(w, h);
+  synthetic::render(flat, nullptr, 60, {0, 0, 0, 0}, nullptr, 0);
+  auto paint = [&flat](const std::vector<Fill> &fills) {
+    synthetic::Image im = flat;
     for (const Fill &f : fills)
       for (int y = f.y0; y < f.y1; y++)
         for (int x = f.x0; x < f.x1; x++)
           im.row(y)[x] = f.texture ? textured(f, x, y) : f.level;
+    return im;
   };
-  paint(left, left_fills);
-  paint(right, right_fills);
   ReldispParams p = analyzer_params();
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, nullptr);
+  g_assert_nonnull(a);
   ReldispResult r;
-  const ReldispPlane b{before.pixels.data(), w, h, before.stride};
-  const ReldispPlane pl{left.pixels.data(), w, h, left.stride};
-  const ReldispPlane pr{right.pixels.data(), w, h, right.stride};
-  reldisp_analyzer_process(a, &b, &b, 0, &r);
-  reldisp_analyzer_process(a, &pl, &pr, 33333333, &r);
+  const ReldispPlane b{flat.pixels.data(), w, h, flat.stride};
+  g_assert_cmpint(reldisp_analyzer_process(a, &b, &b, 0, &r), ==, RELDISP_OK);
+  std::vector<ReldispResult> results;
+  for (size_t i = 0; i < frames.size(); i++) {
+    const synthetic::Image left = paint(frames[i].left);
+    const synthetic::Image right = paint(frames[i].right);
+    const ReldispPlane pl{left.pixels.data(), w, h, left.stride};
+    const ReldispPlane pr{right.pixels.data(), w, h, right.stride};
+    const int64_t t = static_cast<int64_t>((i + 1) * 1e9 / 30.0 + 0.5);
+    g_assert_cmpint(reldisp_analyzer_process(a, &pl, &pr, t, &r), ==,
+                    RELDISP_OK);
+    results.push_back(r);
+  }
   reldisp_analyzer_free(a);
-  return r;
+  return results;
+}
+
+// The fills drawn on a flat frame, analysed after that frame: what
+// appeared is what moved.
+ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
+                            const std::vector<Fill> &right_fills) {
+  return analyse_frames({{left_fills, right_fills}}).back();
 }
 
 // A region seen by one camera only (the other view has nothing there) is
@@ -582,6 +608,83 @@ void test_side_by_side_divided() {
   }
 }
 
+// An edge moving less than a pixel is a sliver of motion with no shape to
+// tell its partner by: two slivers on the same rows are not paired, where
+// two bars as far apart are.
+void test_sliver_not_paired() {
+  const ReldispResult slivers =
+      analyse_fills({{150, 152, 40, 160, 200}}, {{120, 122, 40, 160, 200}});
+  g_assert_cmpuint(slivers.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(slivers.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  for (uint32_t k = 0; k < slivers.n_objects; k++)
+    g_assert_false(slivers.objects[k].valid);
+  g_assert_cmpint(slivers.regions[RELDISP_CAMERA_LEFT][0].object, ==, -1);
+  const ReldispResult bars =
+      analyse_fills({{150, 158, 40, 160, 200}}, {{120, 128, 40, 160, 200}});
+  g_assert_cmpuint(bars.n_objects, ==, 1);
+  g_assert_true(bars.objects[0].valid);
+  g_assert_cmpfloat_with_epsilon(bars.objects[0].raw_disparity, 30.0, 0.5);
+}
+
+// A flat body with an arm on each side, at disparity 30, that moves in
+// place: every piece changes brightness every frame.  At frame `stop`
+// each view shows one arm still, the outer one (the left view's right
+// arm, the right view's left one), as an arm at the end of its swing can
+// move enough in one view only: each view's extremity on that side is
+// then the body's, and both pairs read 10.  With `moves_in`, the body and
+// its arms are at disparity 10 from that frame on instead: a mover in
+// front.
+std::vector<FilledFrame> body_with_arms(int frames, int stop, bool moves_in) {
+  std::vector<FilledFrame> out;
+  constexpr int x = 140, arm = 20;
+  for (int i = 0; i < frames; i++) {
+    const int d = moves_in && i >= stop ? 10 : 30;
+    auto pieces = [i](int at, bool still_left, bool still_right) {
+      auto level = [](int frame) {
+        return static_cast<uint8_t>(130 + 30 * (frame % 3));
+      };
+      return std::vector<Fill>{
+          {at - arm, at, 40, 160, level(still_left ? i - 1 : i)},
+          {at, at + 40, 40, 160, level(i)},
+          {at + 40, at + 40 + arm, 40, 160, level(still_right ? i - 1 : i)}};
+    };
+    const bool misread = !moves_in && i == stop;
+    out.push_back({pieces(x, false, misread), pieces(x - d, misread, false)});
+  }
+  return out;
+}
+
+// A disparity that a settled track's mover cannot have reached in a frame
+// is refused, not reported; when it stays, it is reported from the next
+// frame on.
+void test_depth_jump_refused() {
+  constexpr int kFrames = 16, kStop = 10;
+  for (bool moves_in : {false, true}) {
+    const std::vector<ReldispResult> results =
+        analyse_frames(body_with_arms(kFrames, kStop, moves_in));
+    for (int i = 2; i < kFrames; i++) {
+      const ReldispResult &r = results[i];
+      if (i == kStop) {
+        // Where the mover came in, the frame difference mixes it with
+        // what was there: its views' regions differ and are not paired.
+        if (moves_in) {
+          for (uint32_t k = 0; k < r.n_objects; k++)
+            g_assert_false(r.objects[k].valid);
+          continue;
+        }
+        g_assert_cmpuint(r.n_objects, ==, 1);
+        g_assert_false(r.objects[0].valid);
+        g_assert_cmpfloat(r.objects[0].confidence, ==, 0.0);
+        continue;
+      }
+      g_assert_cmpuint(r.n_objects, ==, 1);
+      g_assert_true(r.objects[0].valid);
+      g_assert_cmpfloat_with_epsilon(r.objects[0].raw_disparity,
+                                     moves_in && i > kStop ? 10.0 : 30.0, 0.5);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -598,6 +701,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
+  g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
+  g_test_add_func("/objects/depth-jump-refused", test_depth_jump_refused);
   g_test_add_func("/objects/ambiguous-partner-refused",
                   test_ambiguous_partner_refused);
   return g_test_run();
