@@ -18,6 +18,7 @@
 #include "camera-motion.hpp"
 #include "depth-check.hpp"
 #include "lens.hpp"
+#include "object-tracker.hpp"
 #include "objects.hpp"
 #include "reldisp-core.h"
 

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// Objects followed from frame to frame: ids kept, the two views brought to
+// one instant, the disparity smoothed per object, and running estimates
+// of the cameras' alignment.
+
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "objects.hpp"
+#include "reldisp-core.h"
+#include "time-offset.hpp"
+
+namespace reldisp {
+
+// The One-Euro filter (Casiez, Roussel and Vogel, CHI 2012): a low-pass
+// filter whose cutoff rises with the speed of the signal, so that it is
+// steady at rest and follows quickly when the value moves.  This variant
+// predicts with the filtered speed before blending, which removes the
+// first-order filter's lag on a steady trend.
+class OneEuroFilter {
+ public:
+  void reset() { initialised_ = false; }
+  double filter(double value, double dt, double time_constant, double beta);
+
+ private:
+  bool initialised_ = false;
+  double value_ = 0.0;
+  double speed_ = 0.0;
+};
+
+// When each camera's two differenced frames were exposed, by their
+// timestamps (s): the extremities of a moving object come from both, the
+// leading edge from the current frame, the trailing one from the
+// reference.
+struct ExposureTimes {
+  double current[2];  // per camera (ReldispCamera)
+  double reference[2];
+};
+
+class ObjectTracker {
+ public:
+  void reset();
+  // The right camera's exposure minus the left's (s) that the pairs are
+  // corrected for: the timestamps' skew plus the time offset, between the
+  // current frames [0] and between the references [1].
+  void skews(const ReldispParams &params, const ExposureTimes &times,
+             double (&out)[2]) const;
+  // Gives each object of the frame an id, brings its right-camera
+  // extremities to the left camera's instants (the time offset added to
+  // the timestamps' skew), smooths its disparity when smoothing is on (and
+  // the distances from it), then updates the alignment estimates.  Returns
+  // the skew used between the current frames, ns.
+  int64_t update(const ReldispParams &params, int width, int64_t timestamp,
+                 const ExposureTimes &times, ReldispObject *objects,
+                 const bool *doubtful, uint32_t n_objects,
+                 ReldispAlignment &alignment);
+
+ private:
+  // One view's extremities of a track as last seen, and their mean speed
+  // over the last frame: what moves a view's extremities to the other
+  // view's instant.
+  struct EdgeMotion {
+    double x0, x1, width;
+    double time;             // exposure, s
+    double speed;            // px/s
+    double change;           // |change| of speed at the last frame, px/s
+    double previous_change;  // the same a frame before
+    // Each extremity's own speed over the last frame (x0, x1; px/s), and
+    // its |change| from the frame before: a mover's two sides move at
+    // their own speeds (a leg swinging forward, an arm back).
+    double side_speed[2];
+    double side_change[2];
+    double interval;  // s: the last frame's
+    bool has_side_speeds;
+    bool has_speed;
+    bool seen;
+  };
+  struct Track {
+    uint32_t id;
+    uint32_t age;
+    int missed;
+    double x, y;             // left view box centre, px
+    double vx, vy;           // px/s
+    double width, height;    // left view box
+    double disparity;        // last raw disparity, px
+    double disparity_speed;  // px/s
+    bool has_disparity;
+    EdgeMotion edges[2];  // per camera
+    OneEuroFilter smoother;
+  };
+  // Where an object is in the left view, and its disparity (the boxes'
+  // when it is not valid).
+  struct Measure {
+    double x, y, w, h, d;
+  };
+  // The frame's timing: the time since the last frame (s), the skews
+  // used (s; [0] between the current frames, [1] the references), their
+  // mean and the larger, and the mean skew by the timestamps alone.
+  struct FrameTiming {
+    const ExposureTimes *times;
+    double dt;
+    double skews[2];
+    double skew, largest_skew, stamped_mean;
+  };
+  void predict(double dt);
+  // Each object's track (an index in tracks_; new tracks are added for
+  // objects no track takes).  An object that jumped in depth off a settled
+  // track is refused for this frame.
+  std::vector<int> associate(const ReldispParams &params, int width,
+                             const FrameTiming &ft, ReldispObject *objects,
+                             const bool *doubtful,
+                             const std::vector<Measure> &measures);
+  // Moves track t on to its object o: speeds, the views' extremities
+  // followed, the pairs brought to one instant, the time offset's samples,
+  // the disparity and its smoothing, the id.
+  void follow(const ReldispParams &params, int width, const FrameTiming &ft,
+              const Measure &m, Track &t, ReldispObject &o);
+  // The vertical offset, the far movers and the time offset from the
+  // frame's objects.
+  void refresh_alignment(const ReldispObject *objects, uint32_t n_objects,
+                         ReldispAlignment &alignment);
+  void refresh_far_movers(const ReldispObject *objects, uint32_t n_objects,
+                          ReldispAlignment &alignment);
+  // Follows e to box, exposed at time (s); returns how far (px) a
+  // correction by e.speed over skew may be off.
+  static double follow_edges(EdgeMotion &e, const ReldispCameraMotion &box,
+                             double time, bool continuous, double skew);
+  // Brings the later view's extremities of o to the earlier view's
+  // instants, each by its own side's speed (moved: the later view's edges,
+  // other: the earlier view's); a side whose correction may be off by
+  // more than a pixel is refused.  The caller measures the pairs again.
+  static void correct_sides(const EdgeMotion &moved, const EdgeMotion &other,
+                            const double (&skews)[2], ReldispObject &o);
+  // The offset to add to the timestamps' skew: the estimate once it is
+  // known and significant (when params ask for it), else the parameter.
+  double time_offset(const ReldispParams &params) const;
+
+  std::vector<Track> tracks_;
+  uint32_t next_id_ = 1;
+  bool have_time_ = false;
+  int64_t last_time_ = 0;
+  std::vector<double> vertical_offsets_;  // a ring of recent samples
+  size_t vertical_next_ = 0;
+  uint32_t vertical_samples_ = 0;
+  std::vector<double> far_disparities_;  // a ring of recent disparities
+  size_t far_next_ = 0;
+  uint32_t far_samples_ = 0;
+  TimeOffsetEstimator time_offset_;
+};
+
+}  // namespace reldisp
