@@ -62,6 +62,8 @@ constexpr double kTrackLifetimeSeconds = 2.5;
 // track carries on, so a real new mover is reported from the next frame.
 constexpr uint32_t kSettledTrackAge = 5;
 constexpr double kSameMoverColumns = 0.6;
+// An object in doubt (the pictures did not bear it out) is held to this
+// fraction instead: its track's history is what evidence there is.
 constexpr double kDoubtfulGateFraction = 0.05;
 
 // How far an unseen track's object may have gone, per second unseen, as a
@@ -82,6 +84,12 @@ constexpr double kFarPercentile = 0.05;
 double smoothing_factor(double cutoff_hz, double dt) {
   const double tau = 1.0 / (2.0 * kPi * cutoff_hz);
   return 1.0 / (1.0 + tau / dt);
+}
+
+// How far (px) a track's disparity may move in a frame: a few px, or
+// fraction of disparity.
+double disparity_gate(double fraction, double disparity) {
+  return std::max(kDisparityGatePixels, fraction * std::fabs(disparity));
 }
 
 double median_of(std::vector<double> v) {
@@ -321,25 +329,21 @@ std::vector<int> ObjectTracker::associate(
         const double turn =
             std::fabs(m.x - t.x) * std::min(1.0, kPlausibleSkew / dt);
         const double gate_d =
-            std::max(kDisparityGatePixels,
-                     kDisparityGateFraction *
-                         std::max(std::fabs(md), std::fabs(t.disparity))) +
+            disparity_gate(kDisparityGateFraction,
+                           std::max(std::fabs(md), std::fabs(t.disparity))) +
             turn;
         const double dd = std::fabs(md - t.disparity);
+        // The doubtful's gate is within the plain one: an object in doubt
+        // that jumped may still take the track (and keep its id).
+        const double jump_gate =
+            doubtful[k]
+                ? disparity_gate(kDoubtfulGateFraction, t.disparity) + turn
+                : gate_d;
         const bool settled = t.age >= kSettledTrackAge && t.missed == 0;
-        const double doubt_gate =
-            std::max(kDisparityGatePixels,
-                     kDoubtfulGateFraction * std::fabs(t.disparity)) +
-            turn;
-        if (settled && doubtful[k] && objects[k].valid && dd > doubt_gate &&
+        if (settled && objects[k].valid && dd > jump_gate &&
             shared >= kSameMoverColumns * std::max(m.w, t.width))
           jumped_from[k] = static_cast<int>(i);
-        if (dd > gate_d) {
-          if (settled && objects[k].valid &&
-              shared >= kSameMoverColumns * std::max(m.w, t.width))
-            jumped_from[k] = static_cast<int>(i);
-          continue;
-        }
+        if (dd > gate_d) continue;
         cost += dd / gate_d;
       }
       cost += 0.5 * std::fabs(m.h - t.height) /
@@ -462,9 +466,7 @@ void ObjectTracker::follow(const ReldispParams &params, int width,
       // An outlier (one extremity off for a frame) moves the track's
       // disparity a little and its speed not at all.
       const double innovation = o.raw_disparity - t.disparity;
-      const double gate =
-          std::max(kDisparityGatePixels,
-                   kDisparityGateFraction * std::fabs(t.disparity));
+      const double gate = disparity_gate(kDisparityGateFraction, t.disparity);
       const bool outlier = std::fabs(innovation) > 0.5 * gate;
       if (!outlier && t.missed == 0)
         t.disparity_speed += kDisparitySpeedGain * (innovation / seen_dt);

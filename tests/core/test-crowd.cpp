@@ -17,8 +17,12 @@
 
 namespace {
 
+// How long a scenario is played, unless said.
+constexpr double kPlayedSeconds = 10.0;
+
 // Some seconds of a scenario, tallied, the tally printed.
-pair_check::Tally play_reported(ReldispScenario s, double seconds = 10.0) {
+pair_check::Tally play_reported(ReldispScenario s,
+                                double seconds = kPlayedSeconds) {
   g_test_message("scenario %d, %.0f s:", static_cast<int>(s), seconds);
   const pair_check::Tally tally = pair_check::play(s, seconds);
   g_test_message(
@@ -35,7 +39,7 @@ void test_no_gross_errors() {
     // The walk for 20 s: its arms reach the ends of their swings where
     // one view sees them move and the other does not (12.2 s, 17.9 s).
     const pair_check::Tally tally =
-        play_reported(s, s == RELDISP_SCENARIO_WALK ? 20.0 : 10.0);
+        play_reported(s, s == RELDISP_SCENARIO_WALK ? 20.0 : kPlayedSeconds);
     g_assert_cmpint(tally.pairs, >, 200);
     // A pair off by more than 5 px from everything at its column.
     g_assert_cmpint(tally.off_5px, ==, 0);

@@ -515,6 +515,21 @@ ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
   return analyse_frames({{left_fills, right_fills}}).back();
 }
 
+// Nothing of r is valid, and the left view's first region is left
+// unmatched.
+void assert_left_unpaired(const ReldispResult &r) {
+  for (uint32_t k = 0; k < r.n_objects; k++) g_assert_false(r.objects[k].valid);
+  g_assert_cmpint(r.regions[RELDISP_CAMERA_LEFT][0].object, ==, -1);
+}
+
+// One fill in each view, alone, is one valid object at disparity.
+void assert_paired(const Fill &left, const Fill &right, double disparity) {
+  const ReldispResult r = analyse_fills({left}, {right});
+  g_assert_cmpuint(r.n_objects, ==, 1);
+  g_assert_true(r.objects[0].valid);
+  g_assert_cmpfloat_with_epsilon(r.objects[0].raw_disparity, disparity, 0.5);
+}
+
 // A region seen by one camera only (the other view has nothing there) is
 // reported unmatched, not paired with something else.
 void test_unmatched_region() {
@@ -561,14 +576,9 @@ void test_ambiguous_partner_refused() {
                     {{140, 148, 40, 160, 200}, {100, 108, 40, 160, 200}});
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 2);
-  for (uint32_t k = 0; k < r.n_objects; k++) g_assert_false(r.objects[k].valid);
-  g_assert_cmpint(r.regions[RELDISP_CAMERA_LEFT][0].object, ==, -1);
+  assert_left_unpaired(r);
   // Shown once, the same bar is paired.
-  const ReldispResult once =
-      analyse_fills({{150, 158, 40, 160, 200}}, {{140, 148, 40, 160, 200}});
-  g_assert_cmpuint(once.n_objects, ==, 1);
-  g_assert_true(once.objects[0].valid);
-  g_assert_cmpfloat_with_epsilon(once.objects[0].raw_disparity, 10.0, 0.5);
+  assert_paired({150, 158, 40, 160, 200}, {140, 148, 40, 160, 200}, 10.0);
 }
 
 // Two textured movers side by side at other depths, touching in both
@@ -616,14 +626,8 @@ void test_sliver_not_paired() {
       analyse_fills({{150, 152, 40, 160, 200}}, {{120, 122, 40, 160, 200}});
   g_assert_cmpuint(slivers.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
   g_assert_cmpuint(slivers.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
-  for (uint32_t k = 0; k < slivers.n_objects; k++)
-    g_assert_false(slivers.objects[k].valid);
-  g_assert_cmpint(slivers.regions[RELDISP_CAMERA_LEFT][0].object, ==, -1);
-  const ReldispResult bars =
-      analyse_fills({{150, 158, 40, 160, 200}}, {{120, 128, 40, 160, 200}});
-  g_assert_cmpuint(bars.n_objects, ==, 1);
-  g_assert_true(bars.objects[0].valid);
-  g_assert_cmpfloat_with_epsilon(bars.objects[0].raw_disparity, 30.0, 0.5);
+  assert_left_unpaired(slivers);
+  assert_paired({150, 158, 40, 160, 200}, {120, 128, 40, 160, 200}, 30.0);
 }
 
 // A flat body with an arm on each side, at disparity 30, that moves in
