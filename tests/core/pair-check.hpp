@@ -113,11 +113,16 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
   }
 }
 
-inline Tally play(ReldispScenario scenario, double seconds) {
+// The sensor noise the tallies are played at (sigma, grey levels), unless
+// said: half the test source's default.
+constexpr double kPlayedNoise = 1.0;
+
+inline Tally play(ReldispScenario scenario, double seconds,
+                  double noise = kPlayedNoise) {
   ReldispSceneParams sp;
   reldisp_scene_params_init_defaults(&sp);
   sp.scenario = scenario;
-  sp.noise = 1.0;
+  sp.noise = noise;
   ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
   g_assert_nonnull(scene);
   ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
