@@ -131,6 +131,8 @@ const char *check_params(const ReldispParams &p) {
     return "time_offset_ns must be between -1 s and 1 s";
   if (!finite_in(p.k1, -1.0, 1.0) || !finite_in(p.k2, -1.0, 1.0))
     return "k1 and k2 must be between -1 and 1";
+  if (!finite_in(p.min_confidence, 0.0, 1.0))
+    return "min_confidence must be between 0 and 1";
   if ((p.k1 != 0.0 || p.k2 != 0.0) && !(p.hfov > 0.0))
     return "k1 and k2 need hfov: the focal length that normalises the "
            "image coordinates comes from it";
@@ -266,8 +268,16 @@ bool divide_side_by_side(ReldispAnalyzer *a, const reldisp::RegionMatch &m,
   return true;
 }
 
+// An object too doubtful to report a distance for: still listed, with its
+// boxes and raw pair disparities, but not valid.
+void withhold(const ReldispParams &p, int width, ReldispObject &o) {
+  o.leftmost_valid = o.rightmost_valid = 0;
+  reldisp::measure_pairs(p, width, o);
+}
+
 // Pairs the cameras' regions into objects, follows them, and orders them
 // nearest valid first.
+
 void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
                   const reldisp::ExposureTimes &times,
                   const reldisp::StereoViews *views, ReldispResult *result) {
@@ -336,15 +346,25 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
     }
   }
   bool doubtful[RELDISP_MAX_OBJECTS];
-  for (uint32_t k = 0; k < n; k++)
+  for (uint32_t k = 0; k < n; k++) {
     doubtful[k] = evidence[k] < kDoubtfulEvidence;
+    // Withheld before the tracker sees it, so that no track follows it.
+    ReldispObject &o = result->objects[k];
+    if (reldisp::confidence_of(o, evidence[k]) < p.min_confidence)
+      withhold(p, width, o);
+  }
   result->skew_ns =
       a->tracker.update(p, width, timestamp, times, result->objects, doubtful,
                         n, result->alignment);
   // The pairs are final once the timing correction has refused its own.
-  for (uint32_t k = 0; k < n; k++)
-    result->objects[k].confidence =
-        reldisp::confidence_of(result->objects[k], evidence[k]);
+  for (uint32_t k = 0; k < n; k++) {
+    ReldispObject &o = result->objects[k];
+    o.confidence = reldisp::confidence_of(o, evidence[k]);
+    if (o.valid && o.confidence < p.min_confidence) {
+      withhold(p, width, o);
+      o.confidence = 0.0;
+    }
+  }
   // Nearest valid first; the pieces follow their objects.
   int order[RELDISP_MAX_OBJECTS];
   for (uint32_t k = 0; k < n; k++) order[k] = static_cast<int>(k);
@@ -693,6 +713,7 @@ void reldisp_params_init_defaults(ReldispParams *params) {
   params->estimate_time_offset = 1;
   params->k1 = 0.0;
   params->k2 = 0.0;
+  params->min_confidence = 0.2;
 }
 
 ReldispStatus reldisp_params_validate(const ReldispParams *params,

@@ -155,6 +155,9 @@ typedef struct
    * need hfov. */
   double k1;
   double k2;
+  /* An object measured with less confidence than this (0..1) is reported
+   * but not valid: its pairs are not used (0 = every object). */
+  double min_confidence;
 } ReldispParams;
 
 typedef struct

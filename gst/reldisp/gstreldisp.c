@@ -153,7 +153,8 @@ enum
   PROP_ESTIMATE_TIME_OFFSET,
   PROP_K1,
   PROP_K2,
-  PROP_LAST_CORE = PROP_K2,
+  PROP_MIN_CONFIDENCE,
+  PROP_LAST_CORE = PROP_MIN_CONFIDENCE,
   /* The element's own. */
   PROP_OUTPUT,
   PROP_ANNOTATE,
@@ -413,6 +414,18 @@ static const CoreProperty core_properties[] = {
   {PROP_K2, "k2", "Radial distortion k2",
       "Radial lens distortion k2 (the r^4 term) in normalised image "
         "coordinates (0 = none)", G_TYPE_DOUBLE, FIELD (k2), -1.0, 1.0, FALSE},
+  /**
+   * GstRelDisp:min-confidence:
+   *
+   * An object measured with less confidence than this is still listed in
+   * the messages and the meta, with its boxes, but is not valid: no
+   * disparity or distance is reported for it, and it is not the nearest
+   * object.  0 reports every object that has a pair.
+   */
+  {PROP_MIN_CONFIDENCE, "min-confidence", "Minimum confidence",
+        "Objects measured with less confidence (0..1) are not valid "
+        "(0 = report every object)", G_TYPE_DOUBLE, FIELD (min_confidence),
+      0.0, 1.0, TRUE},
 };
 
 #undef FIELD

@@ -76,6 +76,8 @@ struct Tally {
   // from every figure in their columns.
   int objects_off_1px = 0;
   int objects_off_5px = 0;
+  // The least confidence of a valid object.
+  double least_confidence = 1.0;
   double objects_per_frame() const {
     return frames ? static_cast<double>(valid_objects) / frames : 0.0;
   }
@@ -95,6 +97,7 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
     const ReldispObject &o = r.objects[k];
     if (!o.valid) continue;
     tally.valid_objects++;
+    tally.least_confidence = std::min(tally.least_confidence, o.confidence);
     const double e =
         object_error(truths, o.left.x0, o.left.x1, o.raw_disparity);
     tally.objects_off_1px += e > 1.0;
@@ -117,15 +120,17 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
 // said: half the test source's default.
 constexpr double kPlayedNoise = 1.0;
 
+// The analyzer takes params, or its defaults when null.
 inline Tally play(ReldispScenario scenario, double seconds,
-                  double noise = kPlayedNoise) {
+                  double noise = kPlayedNoise,
+                  const ReldispParams *params = nullptr) {
   ReldispSceneParams sp;
   reldisp_scene_params_init_defaults(&sp);
   sp.scenario = scenario;
   sp.noise = noise;
   ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
   g_assert_nonnull(scene);
-  ReldispAnalyzer *analyzer = reldisp_analyzer_new(nullptr, nullptr);
+  ReldispAnalyzer *analyzer = reldisp_analyzer_new(params, nullptr);
   g_assert_nonnull(analyzer);
   RenderedPair views(kWidth, kHeight);
   Tally tally;

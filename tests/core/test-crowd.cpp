@@ -22,9 +22,12 @@ constexpr double kPlayedSeconds = 10.0;
 
 // Some seconds of a scenario, tallied, the tally printed.
 pair_check::Tally play_reported(ReldispScenario s,
-                                double seconds = kPlayedSeconds) {
-  g_test_message("scenario %d, %.0f s:", static_cast<int>(s), seconds);
-  const pair_check::Tally tally = pair_check::play(s, seconds);
+                                double seconds = kPlayedSeconds,
+                                double noise = pair_check::kPlayedNoise,
+                                const ReldispParams *params = nullptr) {
+  g_test_message("scenario %d, %.0f s, noise %.1f:", static_cast<int>(s),
+                 seconds, noise);
+  const pair_check::Tally tally = pair_check::play(s, seconds, noise, params);
   g_test_message(
       "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
       "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
@@ -54,6 +57,27 @@ void test_crowd_no_gross_pairs() {
   g_assert_cmpint(tally.pairs, >, 300);
   g_assert_cmpint(tally.off_5px, ==, 0);
   g_assert_cmpint(tally.objects_off_5px, ==, 0);
+}
+
+// At the test source's default noise (2) one of the `two` figures' edges,
+// 18 px of it, is paired with the other figure's within 4 s (frame 92: 34
+// px for 15), with confidence 0.17.  Objects below min_confidence are
+// reported but not valid; with none withheld the wrong pair is reported.
+void test_doubtful_withheld() {
+  ReldispParams every;
+  reldisp_params_init_defaults(&every);
+  g_assert_cmpfloat(every.min_confidence, >, 0.0);
+  const double noise = 2.0, seconds = 4.0;
+  const pair_check::Tally withheld =
+      play_reported(RELDISP_SCENARIO_TWO, seconds, noise);
+  g_assert_cmpint(withheld.pairs, >, 200);
+  g_assert_cmpint(withheld.off_5px, ==, 0);
+  g_assert_cmpfloat(withheld.least_confidence, >=, every.min_confidence);
+  every.min_confidence = 0.0;
+  const pair_check::Tally all =
+      play_reported(RELDISP_SCENARIO_TWO, seconds, noise, &every);
+  g_assert_cmpint(all.off_5px, >, 0);
+  g_assert_cmpfloat(all.least_confidence, <, 0.2);
 }
 
 void test_crowd_truth() {
@@ -197,6 +221,7 @@ int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/crowd/no-gross-errors", test_no_gross_errors);
   g_test_add_func("/crowd/crowd-no-gross-pairs", test_crowd_no_gross_pairs);
+  g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
   g_test_add_func("/crowd/truth", test_crowd_truth);
   g_test_add_func("/crowd/tape-joins-nothing", test_tape_joins_nothing);
   g_test_add_func("/crowd/lone-tape-is-a-region", test_lone_tape_is_a_region);

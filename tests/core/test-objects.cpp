@@ -263,12 +263,23 @@ void test_smoothing() {
       "walk: frame-to-frame jitter %.3f px raw, %.3f px smoothed "
       "(%.2fx down)",
       ja, jb, ja / jb);
-  // Most of what the filter takes out is the raw value's rare misreads (a
-  // frame a few px off); the fewer the analyzer lets through, the less
-  // there is to take out, so the smoothed jitter is held to an amount and
-  // the filter to a share of the raw jitter.
+  // A walker's disparity moves, and the filter opens up with its speed:
+  // what it takes out is mostly the raw value's rare misreads (a frame a
+  // few px off), and the fewer the analyzer lets through, the less there
+  // is to take out.  So the smoothed jitter is held to an amount, and the
+  // filter to a modest share of the raw jitter.
   g_assert_cmpfloat(jb, <=, 0.4);
-  g_assert_cmpfloat(ja / jb, >=, 1.8);
+  g_assert_cmpfloat(ja / jb, >=, 1.5);
+  // At rest (a figure standing, waving an arm) the filter is closed and
+  // takes out the extremities' noise itself.
+  Run c(scene_params(RELDISP_SCENARIO_STAND), raw);
+  Run d(scene_params(RELDISP_SCENARIO_STAND), smooth);
+  c.play(12.5);
+  d.play(12.5);
+  const double jc = jitter(nearest_series(c)), jd = jitter(nearest_series(d));
+  g_test_message("stand: jitter %.3f px raw, %.3f px smoothed (%.2fx down)", jc,
+                 jd, jc / jd);
+  g_assert_cmpfloat(jc / jd, >=, 2.5);
   // The raw value is kept beside the smoothed one.
   int smoothed = 0;
   for (const Frame &f : b.frames)

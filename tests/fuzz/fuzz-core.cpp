@@ -122,6 +122,7 @@ void fuzz_analyzer(Stream &s) {
     p.distance_scale = wild(s, 0, 100);
     p.smoothing = wild(s, 0, 70);
     p.smoothing_beta = wild(s, 0, 120);
+    p.min_confidence = wild(s, -0.2, 1.2);
   }
   const char *why = nullptr;
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, &why);
