@@ -36,8 +36,6 @@ constexpr int kStillPenalty = 20;
 constexpr int kOutsideCost = 64;
 // A strip needs this many moving samples to tell.
 constexpr int kLeastSamples = 12;
-// Disparities this far (reduced px) either side of the pair's are tried.
-constexpr int kSearchWindow = 16;
 // Another disparity is clearly better when the pair's costs this much
 // more.
 constexpr double kClearlyBetter = 1.15;
@@ -200,9 +198,11 @@ bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
   const Box box = reduced_box(g);
   const double d = disparity / scale_;
   const double allowed = agreement(d);
+  // Over the whole disparity range: the other mover may be anywhere in it
+  // (a near walker's edge paired with the far tape's, 139 px for 12.7,
+  // where within 32 px of 139 the tape's stripes fit as well).
   int k0, k1;
-  if (!search_window(d - kSearchWindow, d + kSearchWindow, k0, k1))
-    return false;
+  if (!search_window(min_d_, max_d_, k0, k1)) return false;
   int refuting = 0;
   for (int s = 0; s < kInwardStrips; s++) {
     const int a = side == 0 ? box.x0 + s * kStripColumns

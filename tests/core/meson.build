@@ -20,8 +20,9 @@ core_suites = {
     'side-by-side-divided', 'sliver-not-paired', 'depth-jump-refused',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
-    'no-gross-errors', 'crowd-no-gross-pairs', 'doubtful-withheld', 'truth',
-    'tape-joins-nothing', 'lone-tape-is-a-region',
+    'no-gross-errors', 'crowd-no-gross-pairs', 'doubtful-withheld',
+    'crowd-far-alternative', 'truth', 'tape-joins-nothing',
+    'lone-tape-is-a-region',
   ]],
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',

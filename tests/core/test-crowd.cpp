@@ -80,6 +80,19 @@ void test_doubtful_withheld() {
   g_assert_cmpfloat(all.least_confidence, <, 0.2);
 }
 
+// At noise 2, 1.2 s in (frame 36), the near figure cut by the left border
+// is joined in the left view with a piece of the tape that runs 146 px
+// further right, and paired with the right view's figure alone: its
+// right-most pair reads 139 px for the tape's 12.7, with confidence 0.54.
+// Only the strips inward of that extremity tell, matched over the whole
+// disparity range: within 32 px of 139 the tape's stripes fit as well.
+void test_crowd_far_alternative() {
+  const pair_check::Tally tally =
+      play_reported(RELDISP_SCENARIO_CROWD, 2.0, 2.0);
+  g_assert_cmpint(tally.pairs, >, 50);
+  g_assert_cmpint(tally.off_5px, ==, 0);
+}
+
 void test_crowd_truth() {
   ReldispSceneParams p;
   reldisp_scene_params_init_defaults(&p);
@@ -222,6 +235,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/crowd/no-gross-errors", test_no_gross_errors);
   g_test_add_func("/crowd/crowd-no-gross-pairs", test_crowd_no_gross_pairs);
   g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
+  g_test_add_func("/crowd/crowd-far-alternative", test_crowd_far_alternative);
   g_test_add_func("/crowd/truth", test_crowd_truth);
   g_test_add_func("/crowd/tape-joins-nothing", test_tape_joins_nothing);
   g_test_add_func("/crowd/lone-tape-is-a-region", test_lone_tape_is_a_region);
