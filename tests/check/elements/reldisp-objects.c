@@ -181,6 +181,73 @@ GST_END_TEST;
 
 typedef struct
 {
+  guint listed;
+  guint valid;
+  gdouble least_valid_confidence;
+} ConfidenceSeen;
+
+static void
+count_confidences (const GstStructure * s, gpointer data)
+{
+  ConfidenceSeen *seen = data;
+  const GValue *list;
+  guint i;
+
+  if (!gst_structure_has_name (s, "reldisp"))
+    return;
+  list = gst_structure_get_value (s, "objects");
+  fail_unless (list != NULL);
+  for (i = 0; i < gst_value_list_get_size (list); i++) {
+    const GstStructure *o =
+        gst_value_get_structure (gst_value_list_get_value (list, i));
+    gboolean valid;
+    gdouble confidence;
+
+    fail_unless (gst_structure_get_boolean (o, "valid", &valid));
+    fail_unless (gst_structure_get_double (o, "confidence", &confidence));
+    seen->listed++;
+    if (!valid)
+      continue;
+    seen->valid++;
+    seen->least_valid_confidence =
+        MIN (seen->least_valid_confidence, confidence);
+  }
+}
+
+/* Objects below min-confidence are still listed, but not valid: with 0.9
+ * every object with one pair (confidence at most 0.7) is withheld. */
+GST_START_TEST (test_min_confidence)
+{
+  const gdouble levels[] = { 0.0, 0.9 };
+  ConfidenceSeen seen[2];
+  guint k;
+
+  for (k = 0; k < G_N_ELEMENTS (levels); k++) {
+    gchar *extra = g_strdup_printf ("min-confidence=%g", levels[k]);
+    gchar *desc = stereo_pipeline ("two", "", 60, extra);
+    GstElement *pipeline = gst_parse_launch (desc, NULL);
+
+    fail_unless (pipeline != NULL);
+    seen[k].listed = seen[k].valid = 0;
+    seen[k].least_valid_confidence = 1.0;
+    run_pipeline (pipeline, count_confidences, &seen[k]);
+    GST_INFO ("min-confidence %g: %u listed, %u valid, least %f", levels[k],
+        seen[k].listed, seen[k].valid, seen[k].least_valid_confidence);
+    fail_unless (seen[k].valid > 0);
+    fail_unless (seen[k].least_valid_confidence >= levels[k]);
+    gst_object_unref (pipeline);
+    g_free (desc);
+    g_free (extra);
+  }
+  fail_unless (seen[0].least_valid_confidence < levels[1]);
+  fail_unless (seen[1].valid < seen[0].valid);
+  fail_unless (seen[1].listed > seen[1].valid);
+}
+
+GST_END_TEST;
+
+typedef struct
+{
   GstElement *reldisp;
   guint frames;
   gboolean calibrated_ok;
@@ -367,6 +434,7 @@ reldisp_objects_suite (void)
   tcase_set_timeout (tc, 120);
   tcase_add_test (tc, test_two_objects_in_message_and_meta);
   tcase_add_test (tc, test_max_objects_and_paper_mode);
+  tcase_add_test (tc, test_min_confidence);
   tcase_add_test (tc, test_calibrate_signal);
   tcase_add_test (tc, test_vertical_offset_estimate);
   tcase_add_test (tc, test_disparity_range_contradiction);
