@@ -268,16 +268,18 @@ bool divide_side_by_side(ReldispAnalyzer *a, const reldisp::RegionMatch &m,
   return true;
 }
 
-// An object too doubtful to report a distance for: still listed, with its
-// boxes and raw pair disparities, but not valid.
-void withhold(const ReldispParams &p, int width, ReldispObject &o) {
+// An object too doubtful to report a distance for (below min_confidence):
+// still listed, with its boxes and raw pair disparities, but not valid.
+void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
+                          ReldispObject &o) {
+  if (!o.valid || reldisp::confidence_of(o, evidence) >= p.min_confidence)
+    return;
   o.leftmost_valid = o.rightmost_valid = 0;
   reldisp::measure_pairs(p, width, o);
 }
 
 // Pairs the cameras' regions into objects, follows them, and orders them
 // nearest valid first.
-
 void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
                   const reldisp::ExposureTimes &times,
                   const reldisp::StereoViews *views, ReldispResult *result) {
@@ -349,21 +351,17 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
   for (uint32_t k = 0; k < n; k++) {
     doubtful[k] = evidence[k] < kDoubtfulEvidence;
     // Withheld before the tracker sees it, so that no track follows it.
-    ReldispObject &o = result->objects[k];
-    if (reldisp::confidence_of(o, evidence[k]) < p.min_confidence)
-      withhold(p, width, o);
+    withhold_if_doubtful(p, width, evidence[k], result->objects[k]);
   }
   result->skew_ns =
       a->tracker.update(p, width, timestamp, times, result->objects, doubtful,
                         n, result->alignment);
   // The pairs are final once the timing correction has refused its own.
+  // The tracker's own refusals may bring an object below the line.
   for (uint32_t k = 0; k < n; k++) {
     ReldispObject &o = result->objects[k];
+    withhold_if_doubtful(p, width, evidence[k], o);
     o.confidence = reldisp::confidence_of(o, evidence[k]);
-    if (o.valid && o.confidence < p.min_confidence) {
-      withhold(p, width, o);
-      o.confidence = 0.0;
-    }
   }
   // Nearest valid first; the pieces follow their objects.
   int order[RELDISP_MAX_OBJECTS];

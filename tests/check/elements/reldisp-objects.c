@@ -46,7 +46,20 @@ typedef struct
   guint max_objects_seen;
   guint ids[2];
   gboolean fields_ok;
+  /* Objects listed, those valid, and the least confidence of a valid one. */
+  guint listed;
+  guint valid;
+  gdouble least_valid_confidence;
 } ObjectsSeen;
+
+static void
+objects_seen_init (ObjectsSeen * seen)
+{
+  memset (seen, 0, sizeof (*seen));
+  seen->fields_ok = TRUE;
+  /* Above any confidence. */
+  seen->least_valid_confidence = 2.0;
+}
 
 static void
 count_objects (const GstStructure * s, gpointer data)
@@ -79,6 +92,10 @@ count_objects (const GstStructure * s, gpointer data)
         gst_structure_has_field (o, "right-box") &&
         gst_structure_has_field (o, "distance");
     valid += ok;
+    seen->listed++;
+    if (ok)
+      seen->least_valid_confidence =
+          MIN (seen->least_valid_confidence, confidence);
     /* Something measured is believed somewhat, nothing else at all. */
     fail_unless (ok ? confidence > 0.0 && confidence <= 1.0 :
         confidence == 0.0, "confidence %f (valid %d)", confidence, ok);
@@ -96,6 +113,7 @@ count_objects (const GstStructure * s, gpointer data)
       seen->ids[i] = id;
   }
   seen->two_valid += valid >= 2;
+  seen->valid += valid;
 }
 
 static GstPadProbeReturn
@@ -136,9 +154,10 @@ GST_START_TEST (test_two_objects_in_message_and_meta)
   GstElement *pipeline = gst_parse_launch (desc, NULL);
   GstElement *sink = gst_bin_get_by_name (GST_BIN (pipeline), "sink");
   GstPad *pad = gst_element_get_static_pad (sink, "sink");
-  ObjectsSeen seen = { 0, 0, 0, {0, 0}, TRUE };
+  ObjectsSeen seen;
   guint with_two = 0;
 
+  objects_seen_init (&seen);
   fail_unless (pipeline != NULL);
   gst_pad_add_probe (pad, GST_PAD_PROBE_TYPE_BUFFER, check_meta, &with_two,
       NULL);
@@ -167,8 +186,9 @@ GST_START_TEST (test_max_objects_and_paper_mode)
   for (k = 0; k < G_N_ELEMENTS (extras); k++) {
     gchar *desc = stereo_pipeline ("two", "", 45, extras[k]);
     GstElement *pipeline = gst_parse_launch (desc, NULL);
-    ObjectsSeen seen = { 0, 0, 0, {0, 0}, TRUE };
+    ObjectsSeen seen;
 
+    objects_seen_init (&seen);
     run_pipeline (pipeline, count_objects, &seen);
     fail_unless_equals_int (seen.max_objects_seen, 1);
     fail_unless_equals_int (seen.two_valid, 0);
@@ -179,47 +199,12 @@ GST_START_TEST (test_max_objects_and_paper_mode)
 
 GST_END_TEST;
 
-typedef struct
-{
-  guint listed;
-  guint valid;
-  gdouble least_valid_confidence;
-} ConfidenceSeen;
-
-static void
-count_confidences (const GstStructure * s, gpointer data)
-{
-  ConfidenceSeen *seen = data;
-  const GValue *list;
-  guint i;
-
-  if (!gst_structure_has_name (s, "reldisp"))
-    return;
-  list = gst_structure_get_value (s, "objects");
-  fail_unless (list != NULL);
-  for (i = 0; i < gst_value_list_get_size (list); i++) {
-    const GstStructure *o =
-        gst_value_get_structure (gst_value_list_get_value (list, i));
-    gboolean valid;
-    gdouble confidence;
-
-    fail_unless (gst_structure_get_boolean (o, "valid", &valid));
-    fail_unless (gst_structure_get_double (o, "confidence", &confidence));
-    seen->listed++;
-    if (!valid)
-      continue;
-    seen->valid++;
-    seen->least_valid_confidence =
-        MIN (seen->least_valid_confidence, confidence);
-  }
-}
-
 /* Objects below min-confidence are still listed, but not valid: with 0.9
  * every object with one pair (confidence at most 0.7) is withheld. */
 GST_START_TEST (test_min_confidence)
 {
   const gdouble levels[] = { 0.0, 0.9 };
-  ConfidenceSeen seen[2];
+  ObjectsSeen seen[2];
   guint k;
 
   for (k = 0; k < G_N_ELEMENTS (levels); k++) {
@@ -228,9 +213,9 @@ GST_START_TEST (test_min_confidence)
     GstElement *pipeline = gst_parse_launch (desc, NULL);
 
     fail_unless (pipeline != NULL);
-    seen[k].listed = seen[k].valid = 0;
-    seen[k].least_valid_confidence = 1.0;
-    run_pipeline (pipeline, count_confidences, &seen[k]);
+    objects_seen_init (&seen[k]);
+    run_pipeline (pipeline, count_objects, &seen[k]);
+    fail_unless (seen[k].fields_ok);
     GST_INFO ("min-confidence %g: %u listed, %u valid, least %f", levels[k],
         seen[k].listed, seen[k].valid, seen[k].least_valid_confidence);
     fail_unless (seen[k].valid > 0);
