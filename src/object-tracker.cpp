@@ -441,7 +441,8 @@ void ObjectTracker::follow(const ReldispParams &params, int width,
   if (o.valid && both_sides && steady && moved.has_speed && left.has_speed &&
       std::max(left.change, left.previous_change) * kEstimatorSkewScale <
           kMaximumSkewUncertainty)
-    time_offset_.add(t.id, left.speed, o.raw_disparity, stamped_mean);
+    time_offset_.add(t.id, times.current[RELDISP_CAMERA_LEFT], left.speed,
+                     o.raw_disparity, stamped_mean);
   if (o.valid && moved.has_side_speeds &&
       (skews[0] != 0.0 || skews[1] != 0.0)) {
     correct_sides(moved, t.edges[1 - later], skews, o);

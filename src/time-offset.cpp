@@ -21,22 +21,51 @@ constexpr double kMaximumStandardError = 1.5e-3;
 // Residuals beyond this many robust deviations (or 1 px) are a mismatched
 // extremity, not timing: left out of the second fit.
 constexpr double kOutlierDeviations = 3.0;
+// A track measured again after this long (s) may be following another
+// mover by now: a track carried through frames of two movers in one
+// region, one-sided or refused, can come out of them on the one behind,
+// at another depth and speed, which would read as an offset.
+constexpr double kLongestGap = 0.5;
+// The stretches remembered: beyond, the longest unseen is forgotten.
+constexpr size_t kMostStretches = 64;
 
 }  // namespace
 
 void TimeOffsetEstimator::reset() {
   ring_.clear();
+  stretches_.clear();
+  next_stretch_ = 0;
   next_ = 0;
   samples_ = 0;
   estimate_ = {false, 0.0, 0.0, 0};
 }
 
-void TimeOffsetEstimator::add(uint32_t track, double speed,
+uint32_t TimeOffsetEstimator::stretch_of(uint32_t track, double time) {
+  auto it =
+      std::find_if(stretches_.begin(), stretches_.end(),
+                   [track](const Stretch &s) { return s.track == track; });
+  if (it == stretches_.end()) {
+    if (stretches_.size() >= kMostStretches)
+      stretches_.erase(std::min_element(stretches_.begin(), stretches_.end(),
+                                        [](const Stretch &a, const Stretch &b) {
+                                          return a.last_time < b.last_time;
+                                        }));
+    stretches_.push_back({track, next_stretch_++, time});
+    return stretches_.back().id;
+  }
+  if (!(std::fabs(time - it->last_time) <= kLongestGap))
+    it->id = next_stretch_++;
+  it->last_time = time;
+  return it->id;
+}
+
+void TimeOffsetEstimator::add(uint32_t track, double time, double speed,
                               double raw_disparity, double timestamp_skew) {
   if (!std::isfinite(speed) || !std::isfinite(raw_disparity)) return;
   // raw = true - speed * (timestamp_skew + offset): with the timestamps'
   // part taken out, the slope on speed is -offset.
-  const Sample s{track, speed, raw_disparity + speed * timestamp_skew};
+  const Sample s{stretch_of(track, time), speed,
+                 raw_disparity + speed * timestamp_skew};
   if (ring_.size() < kWindow) {
     ring_.push_back(s);
   } else {
@@ -51,7 +80,7 @@ void TimeOffsetEstimator::refit() {
   estimate_.known = false;
   if (ring_.size() < kMinimumSamples) return;
 
-  // Least squares of disparity on speed with an intercept per track, over
+  // Least squares of disparity on speed with an intercept per stretch, over
   // the samples kept; residuals[i] is each sample's, kept or not.
   std::vector<char> keep(ring_.size(), 1);
   std::vector<double> residuals(ring_.size());
@@ -61,20 +90,20 @@ void TimeOffsetEstimator::refit() {
   };
   auto fit = [&]() {
     struct Mean {
-      uint32_t track;
+      uint32_t stretch;
       double speed, disparity;
       size_t n;
     };
     std::vector<Mean> means;
-    auto mean_of = [&means](uint32_t track) -> Mean & {
+    auto mean_of = [&means](uint32_t stretch) -> Mean & {
       for (Mean &m : means)
-        if (m.track == track) return m;
-      means.push_back({track, 0.0, 0.0, 0});
+        if (m.stretch == stretch) return m;
+      means.push_back({stretch, 0.0, 0.0, 0});
       return means.back();
     };
     for (size_t i = 0; i < ring_.size(); i++) {
       if (!keep[i]) continue;
-      Mean &m = mean_of(ring_[i].track);
+      Mean &m = mean_of(ring_[i].stretch);
       m.speed += ring_[i].speed;
       m.disparity += ring_[i].disparity;
       m.n++;
@@ -87,7 +116,7 @@ void TimeOffsetEstimator::refit() {
     double sxy = 0.0;
     for (size_t i = 0; i < ring_.size(); i++) {
       if (!keep[i]) continue;
-      const Mean &m = mean_of(ring_[i].track);
+      const Mean &m = mean_of(ring_[i].stretch);
       const double v = ring_[i].speed - m.speed;
       sxy += v * (ring_[i].disparity - m.disparity);
       f.sxx += v * v;
@@ -95,7 +124,7 @@ void TimeOffsetEstimator::refit() {
     }
     f.slope = f.sxx > 0.0 ? sxy / f.sxx : 0.0;
     for (size_t i = 0; i < ring_.size(); i++) {
-      const Mean &m = mean_of(ring_[i].track);
+      const Mean &m = mean_of(ring_[i].stretch);
       residuals[i] = (ring_[i].disparity - m.disparity) -
                      f.slope * (ring_[i].speed - m.speed);
       if (keep[i]) f.residual2 += residuals[i] * residuals[i];

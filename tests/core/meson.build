@@ -26,7 +26,7 @@ core_suites = {
   ]],
   'timing' : ['test-timing.cpp', 300, [
     'skew-from-timestamps', 'skew-estimated', 'different-rates',
-    'unpaired-frame-offered-again',
+    'unpaired-frame-offered-again', 'track-changes-mover',
   ]],
   'webcam' : ['test-webcam.cpp', 300, [
     'barrel-lens', 'lens-needs-hfov', 'blocky-noise', 'agreement-bounds',

@@ -16,6 +16,7 @@
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
 #include "scene-truth.hpp"
+#include "time-offset.hpp"
 
 namespace {
 
@@ -253,6 +254,46 @@ void test_unpaired_frame_offered_again() {
   reldisp_scene_free(scene);
 }
 
+// One track's samples: a mover walking right at one depth for 5 s, then,
+// after gap_s unmeasured, another mover walking left at another depth (a
+// track carried through frames where two movers were one region, out on
+// the one behind).  Both stamped together: no offset at all.
+reldisp::TimeOffsetEstimator::Estimate fit_track_that_changes(double gap_s) {
+  reldisp::TimeOffsetEstimator estimator;
+  const double dt = 1.0 / 30.0;
+  double t = 0.0;
+  for (int stretch = 0; stretch < 2; stretch++) {
+    const double speed = stretch ? -80.0 : 60.0;
+    const double disparity = stretch ? 6.8 : 11.5;
+    for (int i = 0; i < 150; i++, t += dt) {
+      // The speed sways with the stride, the disparity with the noise.
+      const double sway = 15.0 * std::sin(0.4 * i);
+      const double noise = (i % 2 ? 0.1 : -0.1);
+      estimator.add(4, t, speed + sway, disparity + noise, 0.0);
+    }
+    t += gap_s;
+  }
+  estimator.refit();
+  return estimator.estimate();
+}
+
+// The two stretches are not one mover's: their difference in depth over
+// their difference in speed is no time offset.
+void test_track_changes_mover() {
+  const auto apart = fit_track_that_changes(3.5);
+  const auto joined = fit_track_that_changes(0.0);
+  g_test_message(
+      "offset from a track that changed movers: %s %.1f ms "
+      "(taken as one mover's: %s %.1f ms)",
+      apart.known ? "known" : "not known", apart.offset * 1e3,
+      joined.known ? "known" : "not known", joined.offset * 1e3);
+  g_assert_true(!apart.known || std::fabs(apart.offset) < 0.002);
+  // Taken as one mover's, the depth change reads as an offset: what the
+  // gap guards against.
+  g_assert_true(joined.known);
+  g_assert_cmpfloat(std::fabs(joined.offset), >, 0.02);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -262,5 +303,6 @@ int main(int argc, char **argv) {
   g_test_add_func("/timing/different-rates", test_different_rates);
   g_test_add_func("/timing/unpaired-frame-offered-again",
                   test_unpaired_frame_offered_again);
+  g_test_add_func("/timing/track-changes-mover", test_track_changes_mover);
   return g_test_run();
 }
