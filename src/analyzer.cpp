@@ -268,6 +268,22 @@ bool divide_side_by_side(ReldispAnalyzer *a, const reldisp::RegionMatch &m,
   return true;
 }
 
+// An object whose two pairs stand too far apart for one mover, and which
+// the strips could not cut in two, is two movers in one region (a near
+// walker in front of a far one): their mean is a depth where nothing is.
+// The nearer pair stands, the near mover's own edge, since a mover in
+// front hides the one behind and not the other way round.
+void keep_nearer_mover(const ReldispParams &p, int width, ReldispObject &o) {
+  if (!o.leftmost_valid || !o.rightmost_valid ||
+      !reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity))
+    return;
+  if (o.leftmost_disparity < o.rightmost_disparity)
+    o.leftmost_valid = 0;
+  else
+    o.rightmost_valid = 0;
+  reldisp::measure_pairs(p, width, o);
+}
+
 // An object too doubtful to report a distance for (below min_confidence):
 // still listed, with its boxes and raw pair disparities, but not valid.
 void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
@@ -294,6 +310,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
       result->regions[c][i] = regions[i];
   }
   uint32_t n = 0;
+  bool together_views = false;
   if (!p.separate_objects) {
     // The paper's method: all of a camera's motion is one object.
     const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
@@ -321,6 +338,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
     // their extremity pairs are not held against each other.
     const reldisp::StereoViews *together =
         skew <= kTogetherSkew ? views : nullptr;
+    together_views = together != nullptr;
     if (together) prepare_depth_check(a, *together, width, result);
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
@@ -360,6 +378,9 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
   // The tracker's own refusals may bring an object below the line.
   for (uint32_t k = 0; k < n; k++) {
     ReldispObject &o = result->objects[k];
+    // Only now: the time offset is estimated from both pairs, which, while
+    // it is not known, disagree by a mover's own speeds.
+    if (together_views) keep_nearer_mover(p, width, o);
     withhold_if_doubtful(p, width, evidence[k], o);
     o.confidence = reldisp::confidence_of(o, evidence[k]);
   }

@@ -134,16 +134,37 @@ bool test_bit(const uint64_t *bits, int i) {
 constexpr int kLeastMoverBlocks = 32;
 constexpr int kLeastMoverWidth = 160;
 
+// A mover this many times wider than tall (its moving blocks, not the
+// margin grown around them) is long and thin: a tape, a bar, a cable.
+constexpr int kLongThin = 5;
+// A piece too little to be a mover of its own this many times wider than
+// tall is flat: feet, or a piece of such a band.
+constexpr int kFlatPiece = 2;
+
+bool long_thin(const BlockComponent &c) {
+  return c.active_x1 - c.active_x0 >= kLongThin * (c.active_y1 - c.active_y0);
+}
+
 // Whether a and b, sharing columns, are one mover: their boxes overlap or
 // touch (pieces stacked up), or one of them is too little to be a mover of
 // its own.  Columns alone do not join two movers: one further up or down
 // the picture (a second row of people, a tape above their heads) stays
-// apart.
+// apart.  A long thin mover joins nothing it passes, and a flat little
+// piece above a mover is no head of it (a piece of the band running over
+// it): each would join every mover under it into one.
 bool one_mover(const BlockComponent &a, const BlockComponent &b,
                int least_blocks) {
   if (b.x1 <= a.x0 || b.x0 >= a.x1) return false;
+  if ((long_thin(a) && a.moving_blocks >= least_blocks) ||
+      (long_thin(b) && b.moving_blocks >= least_blocks))
+    return false;
   if (b.y1 >= a.y0 && b.y0 <= a.y1) return true;
-  return std::min(a.moving_blocks, b.moving_blocks) < least_blocks;
+  const bool a_smaller = a.moving_blocks < b.moving_blocks;
+  const BlockComponent &piece = a_smaller ? a : b, &mover = a_smaller ? b : a;
+  if (piece.moving_blocks >= least_blocks) return false;
+  const bool flat = piece.active_x1 - piece.active_x0 >=
+                    kFlatPiece * (piece.active_y1 - piece.active_y0);
+  return !(flat && piece.y1 <= mover.y0);
 }
 
 }  // namespace

@@ -98,6 +98,28 @@ ReldispRegion union_of(const ReldispRegion *regions, int first, int n) {
   return region_union(regions + first, static_cast<size_t>(n));
 }
 
+// Whether regions [first, first + n) of one camera lie close enough beside
+// each other to be pieces of one mover at disparity d: each within
+// merge_distance of the next, within the narrower one's width (an arm
+// swung out beside the torso), or within a gap that scales with the
+// distance as their sizes do (the two arms of a torso too still to show).
+// Without it, a mover far off that pairs with nothing would ride along
+// with a good match for the motion it adds.
+bool pieces_close(const ReldispParams &params, const ReldispRegion *regions,
+                  int first, int n, double d) {
+  double reach = regions[first].x1;
+  for (int k = first + 1; k < first + n; k++) {
+    const ReldispRegion &before = regions[k - 1], &next = regions[k];
+    const double narrower = std::min(before.x1 - before.x0, next.x1 - next.x0);
+    const double gap = next.x0 - reach;
+    if (gap > std::max({static_cast<double>(params.merge_distance), narrower,
+                        kSameDepthGap * std::fabs(d)}))
+      return false;
+    reach = std::max(reach, next.x1);
+  }
+  return true;
+}
+
 // Whether what a border cuts off in one view can be one thing with what
 // the other view shows whole.  In front of parallel cameras a mover lies
 // further right in the left view, so a view that cuts it off at the
@@ -327,8 +349,12 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
         for (int b = 1; b <= std::min(j, kMaxPieces); b++) {
           const ReldispRegion l = union_of(left, i - a, a);
           const ReldispRegion r = union_of(right, j - b, b);
+          const double d = pair_disparity(l, r);
           const double quality =
-              pair_gain(params, max_disparity, l, r, views, skew);
+              pieces_close(params, left, i - a, a, d) &&
+                      pieces_close(params, right, j - b, b, d)
+                  ? pair_gain(params, max_disparity, l, r, views, skew)
+                  : 0.0;
           if (a == 1 && b == 1)
             single[static_cast<size_t>(i - 1) * n_right + j - 1] = quality;
           if (quality <= 0.0) continue;

@@ -59,23 +59,23 @@ void test_crowd_no_gross_pairs() {
   g_assert_cmpint(tally.objects_off_5px, ==, 0);
 }
 
-// At the test source's default noise (2) one of the `two` figures' edges,
-// 18 px of it, is paired with the other figure's within 4 s (frame 92: 34
-// px for 15), with confidence 0.17.  Objects below min_confidence are
-// reported but not valid; with none withheld the wrong pair is reported.
+// At the test source's default noise (2) the walker's left pair reads
+// 48.0 px where it is at 42.5, 19.1 s in (frame 572), with confidence
+// 0.18.  Objects below min_confidence are reported but not valid; with
+// none withheld the wrong pair is reported.
 void test_doubtful_withheld() {
   ReldispParams every;
   reldisp_params_init_defaults(&every);
   g_assert_cmpfloat(every.min_confidence, >, 0.0);
-  const double noise = 2.0, seconds = 4.0;
+  const double noise = 2.0, seconds = 20.0;
   const pair_check::Tally withheld =
-      play_reported(RELDISP_SCENARIO_TWO, seconds, noise);
-  g_assert_cmpint(withheld.pairs, >, 200);
+      play_reported(RELDISP_SCENARIO_WALK, seconds, noise);
+  g_assert_cmpint(withheld.pairs, >, 900);
   g_assert_cmpint(withheld.off_5px, ==, 0);
   g_assert_cmpfloat(withheld.least_confidence, >=, every.min_confidence);
   every.min_confidence = 0.0;
   const pair_check::Tally all =
-      play_reported(RELDISP_SCENARIO_TWO, seconds, noise, &every);
+      play_reported(RELDISP_SCENARIO_WALK, seconds, noise, &every);
   g_assert_cmpint(all.off_5px, >, 0);
   g_assert_cmpfloat(all.least_confidence, <, 0.2);
 }

@@ -28,6 +28,10 @@ constexpr double kBlockStepScale = 1.0;  // grey levels
 struct LensErrors {
   int outer = 0;  // valid objects reaching the outer fifth of the picture
   double median = 0.0;
+  // Of them, those whose two pairs stand: the barrel shrinks the outer
+  // one's disparity more, and pairs too far apart for one mover leave only
+  // the nearer standing.
+  int both_pairs = 0;
 };
 
 // The sideways walker through two barrel lenses, measured with params.
@@ -43,6 +47,7 @@ LensErrors play_through_lens(const ReldispParams &params) {
   g_assert_nonnull(analyzer);
   RenderedPair views(kWidth, kHeight);
   std::vector<double> errors;
+  int both_pairs = 0;
   for (int i = 0; i < 150; i++) {
     const double t = i / kFps;
     ReldispResult result;
@@ -57,9 +62,11 @@ LensErrors play_through_lens(const ReldispParams &params) {
                     RELDISP_OK);
     errors.push_back(
         std::fabs(o.raw_disparity - truth_disparity(o, truth.figures[0])));
+    both_pairs += o.leftmost_valid && o.rightmost_valid;
   }
   LensErrors e;
   e.outer = static_cast<int>(errors.size());
+  e.both_pairs = both_pairs;
   if (!errors.empty()) e.median = median_error(errors);
   reldisp_analyzer_free(analyzer);
   reldisp_scene_free(scene);
@@ -75,7 +82,8 @@ ReldispParams camera_params() {
 }
 
 // k1 brings the extremities near the edges back to where a pinhole camera
-// sees them; without it the barrel shrinks their disparity.
+// sees them; without it the barrel shrinks their disparity, the outer
+// extremity's more than the inner one's.
 void test_barrel_lens() {
   ReldispParams plain = camera_params();
   ReldispParams corrected = camera_params();
@@ -83,12 +91,17 @@ void test_barrel_lens() {
   const LensErrors without = play_through_lens(plain);
   const LensErrors with = play_through_lens(corrected);
   g_test_message(
-      "outer fifth: %d objects, median error %.3f px with k1, "
-      "%d objects, %.3f px without",
-      with.outer, with.median, without.outer, without.median);
+      "outer fifth: %d objects (%d on both pairs), median error %.3f px with "
+      "k1; %d objects (%d on both pairs), %.3f px without",
+      with.outer, with.both_pairs, with.median, without.outer,
+      without.both_pairs, without.median);
   g_assert_cmpint(with.outer, >=, 20);
   g_assert_cmpfloat(with.median, <=, 0.5);
-  g_assert_cmpfloat(without.median, >, 1.0);
+  g_assert_cmpint(with.both_pairs * 10, >=, with.outer * 9);
+  // Without it the outer pair reads too near a disparity for the inner
+  // one in most frames: one pair stands, the confidence drops.
+  g_assert_cmpint(without.both_pairs * 2, <, without.outer);
+  g_assert_cmpfloat(without.median, >, with.median);
 }
 
 void test_lens_needs_hfov() {
