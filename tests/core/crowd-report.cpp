@@ -5,11 +5,12 @@
 // figure wholly in view and unoccluded is measured.  A measurement, not a
 // test: the crowd's targets are not met yet (docs/limitations.md).
 //
-//   crowd-report [SCENARIO [NOISE [SECONDS]]]
+//   crowd-report [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE]]]]
 //
 // plays another scenario (walk, rotate, stand, two, cross, sideways,
-// still, crowd), at another noise sigma or for another time; the defaults
-// are the crowd at noise 1 for 20 s.
+// still, crowd), at another noise sigma, for another time or with another
+// min_confidence (0 shows what the default withholds); the defaults are
+// the crowd at noise 1 for 20 s with the analyzer's defaults.
 
 #include <cstdio>
 #include <cstdlib>
@@ -37,13 +38,22 @@ bool scenario_named(const char *name, ReldispScenario &out) {
 int main(int argc, char **argv) {
   ReldispScenario scenario = RELDISP_SCENARIO_CROWD;
   double noise = pair_check::kPlayedNoise, seconds = 20.0;
-  if (argc > 4 || (argc > 1 && !scenario_named(argv[1], scenario)) ||
+  ReldispParams params;
+  reldisp_params_init_defaults(&params);
+  const char *why = nullptr;
+  if (argc > 5 || (argc > 1 && !scenario_named(argv[1], scenario)) ||
       (argc > 2 && !((noise = std::atof(argv[2])) >= 0.0)) ||
-      (argc > 3 && !((seconds = std::atof(argv[3])) > 0.0))) {
-    std::fprintf(stderr, "usage: %s [SCENARIO [NOISE [SECONDS]]]\n", argv[0]);
+      (argc > 3 && !((seconds = std::atof(argv[3])) > 0.0)) ||
+      (argc > 4 && ((params.min_confidence = std::atof(argv[4])),
+                    reldisp_params_validate(&params, &why) != RELDISP_OK))) {
+    if (why) std::fprintf(stderr, "%s\n", why);
+    std::fprintf(stderr,
+                 "usage: %s [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE]]]]\n",
+                 argv[0]);
     return 2;
   }
-  const pair_check::Tally t = pair_check::play(scenario, seconds, noise);
+  const pair_check::Tally t =
+      pair_check::play(scenario, seconds, noise, &params);
   std::printf(
       "%s, %.0f s at 640x480, noise %.1f: %d frames, %.2f valid objects a "
       "frame\n"
@@ -52,6 +62,24 @@ int main(int argc, char **argv) {
       kScenarioNames[scenario], seconds, noise, t.frames, t.objects_per_frame(),
       t.pairs, t.off_1px, t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0,
       t.off_5px, t.valid_objects, t.objects_off_1px, t.objects_off_5px);
+  std::printf("valid objects by confidence (min-confidence %.2f):\n",
+              params.min_confidence);
+  for (int bin = 0; bin < pair_check::Tally::kConfidenceBins; bin++) {
+    char range[32];
+    if (bin == 0)
+      std::snprintf(range, sizeof range, "below %.1f",
+                    pair_check::Tally::kConfidenceBounds[0]);
+    else if (bin == pair_check::Tally::kConfidenceBins - 1)
+      std::snprintf(range, sizeof range, "%.1f and above",
+                    pair_check::Tally::kConfidenceBounds[bin - 1]);
+    else
+      std::snprintf(range, sizeof range, "%.1f to %.1f",
+                    pair_check::Tally::kConfidenceBounds[bin - 1],
+                    pair_check::Tally::kConfidenceBounds[bin]);
+    std::printf("  %s: %d, a pair off > 1 px in %d, > 5 px in %d\n", range,
+                t.by_confidence[bin], t.by_confidence_off_1px[bin],
+                t.by_confidence_off_5px[bin]);
+  }
   for (int k = 0; k < RELDISP_SCENE_MAX_FIGURES; k++)
     if (t.visible[k])
       std::printf("figure %d: measured in %d of the %d frames it is in view\n",

@@ -78,6 +78,14 @@ struct Tally {
   int objects_off_5px = 0;
   // The least confidence of a valid object.
   double least_confidence = 1.0;
+  // Valid objects by confidence, in bins up to each bound and the last one
+  // above them; of each bin, those with a pair off by more than 1 px and by
+  // more than 5 px.
+  static constexpr double kConfidenceBounds[] = {0.2, 0.3, 0.5};
+  static constexpr int kConfidenceBins = 4;
+  int by_confidence[kConfidenceBins] = {};
+  int by_confidence_off_1px[kConfidenceBins] = {};
+  int by_confidence_off_5px[kConfidenceBins] = {};
   double objects_per_frame() const {
     return frames ? static_cast<double>(valid_objects) / frames : 0.0;
   }
@@ -86,6 +94,16 @@ struct Tally {
     pairs++;
     off_1px += error > 1.0;
     off_5px += error > 5.0;
+  }
+
+  // A valid object of this confidence whose worse pair is this far off.
+  void count_confidence(double confidence, double worst_pair_error) {
+    int bin = 0;
+    while (bin < kConfidenceBins - 1 && confidence >= kConfidenceBounds[bin])
+      bin++;
+    by_confidence[bin]++;
+    by_confidence_off_1px[bin] += worst_pair_error > 1.0;
+    by_confidence_off_5px[bin] += worst_pair_error > 5.0;
   }
 };
 
@@ -102,10 +120,18 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
         object_error(truths, o.left.x0, o.left.x1, o.raw_disparity);
     tally.objects_off_1px += e > 1.0;
     tally.objects_off_5px += e > 5.0;
-    if (o.leftmost_valid)
-      tally.count(pair_error(truths, o.left.x0, o.leftmost_disparity));
-    if (o.rightmost_valid)
-      tally.count(pair_error(truths, o.left.x1, o.rightmost_disparity));
+    double worst = 0.0;
+    if (o.leftmost_valid) {
+      const double pe = pair_error(truths, o.left.x0, o.leftmost_disparity);
+      tally.count(pe);
+      worst = std::max(worst, pe);
+    }
+    if (o.rightmost_valid) {
+      const double pe = pair_error(truths, o.left.x1, o.rightmost_disparity);
+      tally.count(pe);
+      worst = std::max(worst, pe);
+    }
+    tally.count_confidence(o.confidence, worst);
   }
   for (int k = 0; k < t.n_figures; k++) {
     const ReldispFigureTruth &f = t.figures[k];
