@@ -287,10 +287,16 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
     return;
   }
 
-  // Components are joined into regions where they are one mover
-  // (one_mover), then again where what was joined makes one.
+  join_movers();
+  if (has_bands_) add_band_component();
+}
+
+void BlockGrid::join_movers() {
+  const std::vector<int> &component_of = scratch_index_;
+  // Joined where they are one mover (one_mover), then again where what
+  // was joined makes one.
   const int least_blocks =
-      std::max(1, kLeastMoverBlocks * bx / kLeastMoverWidth);
+      std::max(1, kLeastMoverBlocks * blocks_x_ / kLeastMoverWidth);
   std::vector<int> &merged_into = scratch_merge_;
   merged_into.resize(components_.size());
   for (size_t i = 0; i < components_.size(); i++)
@@ -327,7 +333,6 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
   for (size_t i = 0; i < runs_.size(); i++)
     run_component_[i] = final_of(component_of[runs_[i].parent]);
   components_.resize(kept);
-  if (has_bands_) add_band_component();
 }
 
 void BlockGrid::add_band_component() {

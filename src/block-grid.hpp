@@ -48,7 +48,8 @@ class BlockGrid {
   // Grows the moving blocks by merge_blocks (joining the parts of one
   // mover), and makes the connected components of what is grown; those
   // that share columns are one region where their boxes overlap or touch,
-  // or where one is too little to be a mover of its own.  Bands crossing the
+  // or where one is too little to be a mover of its own (and not a flat
+  // piece above the other), never with a long thin one.  Bands crossing the
   // picture are set apart first, so that they join nothing, and come last as
   // one band component.  With single_region everything is one.
   void find_components(int merge_blocks, bool single_region);
@@ -82,6 +83,9 @@ class BlockGrid {
     return (has_bands_ ? mover_bits_.data() : moving_bits_.data()) +
            static_cast<size_t>(by) * block_words_;
   }
+  // Joins the components that are one mover into regions, in place, and
+  // relabels the runs.
+  void join_movers();
   // The band blocks as runs of a component of their own, after the others.
   void add_band_component();
 
