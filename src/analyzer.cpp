@@ -239,6 +239,12 @@ void refuse_contradicted_pairs(ReldispAnalyzer *a,
   if (refused) reldisp::measure_pairs(a->params, width, o);
 }
 
+// Whether both of an object's pairs stand, too far apart for one mover.
+bool pairs_part(const ReldispObject &o) {
+  return o.leftmost_valid && o.rightmost_valid &&
+         reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity);
+}
+
 // An object whose two pairs both stand, too far apart for one mover, is
 // two movers side by side in one region (a near walker and the part of a
 // far one it does not hide): where the strips show each pair's depth on
@@ -248,9 +254,7 @@ void refuse_contradicted_pairs(ReldispAnalyzer *a,
 bool divide_side_by_side(ReldispAnalyzer *a, const reldisp::RegionMatch &m,
                          int width, ReldispObject &o,
                          ReldispObject &right_one) {
-  if (!o.leftmost_valid || !o.rightmost_valid ||
-      !reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity))
-    return false;
+  if (!pairs_part(o)) return false;
   const double cut = a->depth_check.divide(m.left, o.leftmost_disparity,
                                            o.rightmost_disparity);
   if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return false;
@@ -274,9 +278,7 @@ bool divide_side_by_side(ReldispAnalyzer *a, const reldisp::RegionMatch &m,
 // The nearer pair stands, the near mover's own edge, since a mover in
 // front hides the one behind and not the other way round.
 void keep_nearer_mover(const ReldispParams &p, int width, ReldispObject &o) {
-  if (!o.leftmost_valid || !o.rightmost_valid ||
-      !reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity))
-    return;
+  if (!pairs_part(o)) return;
   if (o.leftmost_disparity < o.rightmost_disparity)
     o.leftmost_valid = 0;
   else
@@ -310,7 +312,10 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
       result->regions[c][i] = regions[i];
   }
   uint32_t n = 0;
-  bool together_views = false;
+  // Views exposed apart in time disagree at the extremities by the
+  // movers' own motion until the tracker brings them to one instant:
+  // their extremity pairs are not held against each other.
+  const reldisp::StereoViews *together = nullptr;
   if (!p.separate_objects) {
     // The paper's method: all of a camera's motion is one object.
     const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
@@ -333,12 +338,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
         p, width, result->regions[0], static_cast<int>(result->n_regions[0]),
         result->regions[1], static_cast<int>(result->n_regions[1]), views,
         skew);
-    // Views exposed apart in time disagree at the extremities by the
-    // movers' own motion until the tracker brings them to one instant:
-    // their extremity pairs are not held against each other.
-    const reldisp::StereoViews *together =
-        skew <= kTogetherSkew ? views : nullptr;
-    together_views = together != nullptr;
+    if (skew <= kTogetherSkew) together = views;
     if (together) prepare_depth_check(a, *together, width, result);
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
@@ -380,7 +380,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
     ReldispObject &o = result->objects[k];
     // Only now: the time offset is estimated from both pairs, which, while
     // it is not known, disagree by a mover's own speeds.
-    if (together_views) keep_nearer_mover(p, width, o);
+    if (together) keep_nearer_mover(p, width, o);
     withhold_if_doubtful(p, width, evidence[k], o);
     o.confidence = reldisp::confidence_of(o, evidence[k]);
   }
