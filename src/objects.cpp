@@ -426,11 +426,12 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
                                const StereoViews *views, ReldispObject &o) {
   const ReldispCameraMotion &l = o.left, &r = o.right;
   int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
+  double *refined[2] = {&o.leftmost_disparity, &o.rightmost_disparity};
   const double disparity[2] = {o.leftmost_disparity, o.rightmost_disparity};
   const bool both = o.leftmost_valid && o.rightmost_valid;
-  const double apart = std::fabs(disparity[0] - disparity[1]);
   // Two pairs that agree to a pixel confirm each other.
-  if (both && apart <= kPairsSamePixels) return 1.0;
+  const bool same =
+      both && std::fabs(disparity[0] - disparity[1]) <= kPairsSamePixels;
   // Within what one mover's depth and its edges' thresholding give, they
   // stand unless the pictures refute one and confirm the other.
   const bool far_apart = too_far_apart(disparity[0], disparity[1]);
@@ -451,6 +452,17 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
                 std::abs(a.shift) <= kExtremityShiftSlack;
     refuted[k] = !agrees[k];
     evidence[k] = agrees[k] ? a.correlation : kDoubtedEvidence;
+    // The motion's edge lies where the filtered difference crosses the
+    // threshold, which the noise moves by about a pixel in each view on
+    // its own; the pictures' detail at the edge places it apart from the
+    // threshold.  Where they confirm the pair, it is their mean.
+    if (agrees[k])
+      *refined[k] =
+          0.5 * (disparity[k] + (std::lround(left_x[k] - right_x[k]) - a.peak));
+  }
+  if (same) {
+    measure_pairs(params, width, o);
+    return 1.0;
   }
   if (views && both && far_apart) {
     // Pairs too far apart for one mover (or seen apart in time): those the

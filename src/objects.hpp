@@ -29,9 +29,10 @@ double largest_disparity(const ReldispParams &params, int width);
 void measure_pairs(const ReldispParams &params, int width, ReldispObject &o);
 
 // Checks o's valid extremity pairs against each other and, with views
-// (may be null: nothing refused), against the pictures at each extremity;
-// refuses a pair the pictures refute where the pairs disagree, measures
-// the pairs again, and returns how well the pairs are borne out, 0..1.
+// (may be null: nothing refused or refined), against the pictures at each
+// extremity; refuses a pair the pictures refute where the pairs disagree,
+// places each pair they confirm between the pixels, measures the pairs
+// again, and returns how well the pairs are borne out, 0..1.
 double confirm_extremity_pairs(const ReldispParams &params, int width,
                                const StereoViews *views, ReldispObject &o);
 

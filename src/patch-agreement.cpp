@@ -34,11 +34,23 @@ constexpr int kExtremityInside = 12;
 constexpr int kExtremityOutside = 4;
 constexpr int kExtremityMinimumColumns = 8;
 constexpr int kExtremityMinimumRows = 4;
+static_assert(int64_t{kGrid} * (kExtremityInside + kExtremityOutside) * 255 *
+                      255 <=
+                  INT32_MAX,
+              "an extremity band's sums of gradient products fit 32 bits");
 
 // What is compared: the horizontal gradient (a central difference), not the
 // level, so that smooth shading (a wall's slow gradients) does not
 // correlate at any shift.
 inline int detail(const uint8_t *row, int x) { return row[x + 1] - row[x - 1]; }
+
+// Where a parabola through (-1, before), (0, at), (1, after) peaks, at
+// least as high as either neighbour: in [-0.5, 0.5].
+double parabola_peak(double before, double at, double after) {
+  const double curvature = before - 2.0 * at + after;
+  if (!(curvature < 0.0)) return 0.0;
+  return std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5);
+}
 
 }  // namespace
 
@@ -166,12 +178,24 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
     const double mean_a = sa / n;
     const double var_a = saa / n - mean_a * mean_a;
     if (var_a < kMinimumTexture * kMinimumTexture) continue;
+    // The right picture's band, wide enough for every shift, read once.
+    const int span = nx + 2 * kExtremitySearch;
+    int vb_band[kGrid *
+                (kExtremityInside + kExtremityOutside + 2 * kExtremitySearch)];
+    for (int j = 0; j < ny; j++) {
+      const uint8_t *row = row_of(b, ys[j] - shift_y);
+      for (int u = 0; u < span; u++)
+        vb_band[j * span + u] =
+            detail(row, x0 - shift_x - kExtremitySearch + u);
+    }
+    double curve[2 * kExtremitySearch + 1];
     for (int t = -kExtremitySearch; t <= kExtremitySearch; t++) {
-      int64_t sb = 0, sbb = 0, sab = 0;
+      // 32 bits hold the band's sums (above): a narrower, quicker loop.
+      int32_t sb = 0, sbb = 0, sab = 0;
       for (int j = 0; j < ny; j++) {
-        const uint8_t *row = row_of(b, ys[j] - shift_y);
+        const int *vb_row = vb_band + j * span + t + kExtremitySearch;
         for (int i = 0; i < nx; i++) {
-          const int vb = detail(row, x0 + i - shift_x + t);
+          const int vb = vb_row[i];
           sb += vb;
           sbb += vb * vb;
           sab += va[j * nx + i] * vb;
@@ -179,12 +203,20 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
       }
       const double mean_b = sb / n;
       const double var_b = sbb / n - mean_b * mean_b;
-      const double c =
+      curve[t + kExtremitySearch] =
           var_b > 0.0 ? (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b)
                       : -1.0;
-      if (!std::isfinite(best.correlation) || c > best.correlation ||
-          (c == best.correlation && std::abs(t) < std::abs(best.shift)))
-        best = {c, t};
+    }
+    for (int t = -kExtremitySearch; t <= kExtremitySearch; t++) {
+      const double c = curve[t + kExtremitySearch];
+      if (std::isfinite(best.correlation) &&
+          (c < best.correlation ||
+           (c == best.correlation && std::abs(t) >= std::abs(best.shift))))
+        continue;
+      best = {c, t, static_cast<double>(t)};
+      if (std::abs(t) < kExtremitySearch)
+        best.peak = t + parabola_peak(curve[t + kExtremitySearch - 1], c,
+                                      curve[t + kExtremitySearch + 1]);
     }
   }
   return best;

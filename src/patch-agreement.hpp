@@ -25,6 +25,10 @@ struct Agreement {
   // too little texture (or too few pixels) to tell.
   double correlation;
   int shift;  // px from the pair's disparity where it is best
+  // Where between the shifts either side of it the best lies (px from the
+  // pair's rounded disparity, a parabola through the three); shift when
+  // it is at the end of the search.
+  double peak = 0.0;
 };
 
 // The left picture inside the left region's box against the right picture

@@ -225,8 +225,12 @@ typedef struct
   double confidence;
   int leftmost_valid;
   int rightmost_valid;
-  double leftmost_disparity;    /* left camera x0 - right camera x0, px */
-  double rightmost_disparity;   /* left camera x1 - right camera x1, px */
+  /* Left camera x0 - right camera x0 (px); where the pictures at the
+   * extremity confirm the pair, the mean of that and where the pictures
+   * fit best (between the pixels), and for cameras exposed apart brought
+   * to one instant. */
+  double leftmost_disparity;
+  double rightmost_disparity;   /* likewise, x1 - x1 */
   /* (W/2) / (disparity + disparity_offset) = Z * tan(HFOV/2) / baseline:
    * proportional to the distance.  +inf when the corrected disparity is not
    * positive. */

@@ -20,7 +20,8 @@ core_suites = {
     'side-by-side-divided', 'sliver-not-paired', 'depth-jump-refused',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
-    'no-gross-errors', 'crowd-no-gross-pairs', 'doubtful-withheld',
+    'no-gross-errors', 'crowd-no-gross-pairs', 'pairs-within-a-pixel',
+    'doubtful-withheld',
     'crowd-far-alternative', 'truth', 'tape-joins-nothing',
     'lone-tape-is-a-region',
   ]],
@@ -30,6 +31,7 @@ core_suites = {
   ]],
   'webcam' : ['test-webcam.cpp', 300, [
     'barrel-lens', 'lens-needs-hfov', 'blocky-noise', 'agreement-bounds',
+    'extremity-peak',
   ]],
   'depth-check' : ['test-depth-check.cpp', 60, [
     'refutes-only-other-depths', 'each-frame-read-anew',

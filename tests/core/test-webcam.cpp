@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 //
 // What webcams do to the pictures, in the core: a barrel lens (k1), and
-// the blocky, heavy-tailed noise of compressed video on a still scene.
+// the blocky, heavy-tailed noise of compressed video on a still scene; and
+// the picture evidence that real pictures are checked with.
 
 #include <glib.h>
 
@@ -231,10 +232,52 @@ void test_agreement_stays_inside() {
     if (std::isfinite(a.correlation)) {
       g_assert_cmpfloat(a.correlation, <=, 1.0 + 1e-9);
       g_assert_cmpint(std::abs(a.shift), <=, reldisp::kExtremitySearch);
+      g_assert_cmpfloat(std::fabs(a.peak - a.shift), <=, 0.5);
       measured++;
     }
   }
   g_assert_cmpint(measured, >, 100);
+}
+
+// The pictures at an extremity place its disparity between the pixels:
+// a texture seen d px apart, d a fraction of a pixel off the pair's
+// rounded disparity (or a whole pixel and a fraction), is found within
+// kPeakTolerance px of d.
+void test_extremity_peak() {
+  constexpr double kPeakTolerance = 0.15;
+  const int w = 160, h = 48;
+  auto texture = [](double x, double y) {
+    return 128.0 + 40.0 * std::sin(0.61 * x + 0.13 * y) +
+           30.0 * std::sin(1.37 * x - 0.41 * y) +
+           20.0 * std::sin(0.23 * x + 0.71 * y);
+  };
+  std::vector<uint8_t> left(w * h), right(w * h);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      left[y * w + x] = static_cast<uint8_t>(std::lround(texture(x, y)));
+  const int pair_disparity = 20;
+  for (double d = pair_disparity - 1.4; d <= pair_disparity + 1.4; d += 0.2) {
+    // The left picture's point x is the right picture's x - d.
+    for (int y = 0; y < h; y++)
+      for (int x = 0; x < w; x++)
+        right[y * w + x] = static_cast<uint8_t>(std::lround(texture(x + d, y)));
+    const reldisp::StereoViews views{
+        {left.data(), w, h, w},
+        {right.data(), w, h, w},
+        {{left.data(), w, left.data(), w, w, h},
+         {right.data(), w, right.data(), w, w, h}}};
+    for (int side = 0; side < 2; side++) {
+      const double left_x = 80.0;
+      const reldisp::Agreement a = reldisp::extremity_agreement(
+          views, side, left_x, left_x - pair_disparity, 8.0, 40.0, 0.0);
+      g_assert_true(std::isfinite(a.correlation));
+      const double found = pair_disparity - a.peak;
+      g_test_message("d %.1f, side %d: shift %d, found %.3f", d, side, a.shift,
+                     found);
+      g_assert_cmpfloat(std::fabs(found - d), <=, kPeakTolerance);
+      g_assert_cmpfloat(std::fabs(a.peak - a.shift), <=, 0.5);
+    }
+  }
 }
 
 }  // namespace
@@ -245,5 +288,6 @@ int main(int argc, char **argv) {
   g_test_add_func("/webcam/lens-needs-hfov", test_lens_needs_hfov);
   g_test_add_func("/webcam/blocky-noise", test_blocky_noise_is_not_motion);
   g_test_add_func("/webcam/agreement-bounds", test_agreement_stays_inside);
+  g_test_add_func("/webcam/extremity-peak", test_extremity_peak);
   return g_test_run();
 }

@@ -9,10 +9,10 @@ pairs off by more than 1 px (a mover paired with another, an extremity from
 something the other view does not show), then how many objects are found.
 
   footage.py vtest SHIFT   people walking across a plaza (768x576, MPEG-4):
-                           >= 99.5 % of pairs within 1 px, >= 1 valid object
+                           >= 99.9 % of pairs within 1 px, >= 1 valid object
                            a frame on average
   footage.py tree SHIFT    a hand at a window (320x240, Cinepak, 4.5 s):
-                           >= 99.5 % within 1 px, >= 15 pairs
+                           >= 99.9 % within 1 px, >= 15 pairs
   footage.py vtest-paper SHIFT   separate-objects=false, the paper's method:
                            reported, not checked against the targets above
 
@@ -38,7 +38,7 @@ CLIPS = {
 }
 WITHIN_PX = 1.0
 GROSS_PX = 5.0
-SHARE_WITHIN = 0.995
+SHARE_WITHIN = 0.999
 
 
 def pipeline(path, decoder, shift, reldisp_extra=""):
