@@ -52,6 +52,12 @@ constexpr double kAmbiguousQuality = 0.85;
 // disparity are not one thing (a textured figure against its own image
 // correlates well above it, even through compression and a softer lens).
 constexpr double kMinimumAgreement = 0.3;
+// ... unless one of them moves in less than this fraction of its box: the
+// box shows mostly what does not move (the wall behind an arm swung across
+// it, a walker's still parts between its moving ones), and its pictures
+// need not fit at the mover's depth.  Such a match keeps half its quality.
+constexpr double kSparseMotion = 0.3;
+constexpr double kSparseQuality = 0.5;
 
 // An extremity pair whose pictures at the extremity correlate less than
 // this at its disparity, or best more than this many px from it, is not
@@ -190,8 +196,13 @@ double pair_gain(const ReldispParams &params, double max_disparity,
         patch_agreement(*views, l, pair_disparity(l, r), dy);
     if (std::isfinite(agreement.correlation)) {
       // Pictures that do not correlate near the pair's disparity are not
-      // the same thing seen twice.
-      if (agreement.correlation < kMinimumAgreement) return 0.0;
+      // the same thing seen twice, unless they show mostly what does not
+      // move.
+      const double moving_share =
+          std::min(l.moving_pixels / std::max(1.0, lw * lh),
+                   r.moving_pixels / std::max(1.0, rw * rh));
+      if (agreement.correlation < kMinimumAgreement)
+        return moving_share < kSparseMotion ? kSparseQuality * quality : 0.0;
       quality *= 0.5 + 0.5 * agreement.correlation;
     }
   }

@@ -21,7 +21,7 @@ core_suites = {
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'pairs-within-a-pixel',
-    'doubtful-withheld',
+    'sparse-mover-paired', 'doubtful-withheld',
     'crowd-far-alternative', 'truth', 'tape-joins-nothing',
     'lone-tape-is-a-region',
   ]],

@@ -69,6 +69,20 @@ void test_crowd_pairs_within_a_pixel() {
   g_assert_cmpint(100 * tally.off_1px, <=, tally.pairs);
 }
 
+// A region that moves in little of its box (the walker's, at times: 3-9 %
+// of the box moves) shows mostly what does not move, and its pictures
+// correlate poorly at the walker's disparity (0.03-0.28): with such a
+// match refused, the walker of 20 s at noise 1 was measured in 572 of its
+// 599 frames; it is now in 595.
+void test_sparse_mover_paired() {
+  const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_WALK, 20.0);
+  g_test_message("measured in %d of %d frames", tally.measured[0],
+                 tally.visible[0]);
+  g_assert_cmpint(tally.visible[0], >, 500);
+  g_assert_cmpint(100 * tally.measured[0], >=, 98 * tally.visible[0]);
+  g_assert_cmpint(tally.off_5px, ==, 0);
+}
+
 // At the test source's default noise (2) the walker's left pair reads
 // 48.0 px where it is at 42.5, 19.1 s in (frame 572), with confidence
 // 0.18.  Objects below min_confidence are reported but not valid; with
@@ -246,6 +260,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/crowd/crowd-no-gross-pairs", test_crowd_no_gross_pairs);
   g_test_add_func("/crowd/pairs-within-a-pixel",
                   test_crowd_pairs_within_a_pixel);
+  g_test_add_func("/crowd/sparse-mover-paired", test_sparse_mover_paired);
   g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
   g_test_add_func("/crowd/crowd-far-alternative", test_crowd_far_alternative);
   g_test_add_func("/crowd/truth", test_crowd_truth);
