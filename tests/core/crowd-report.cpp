@@ -2,7 +2,8 @@
 //
 // What the analyzer makes of the crowd scenario, printed: its extremity
 // pairs against what the scene shows at their columns, and how often each
-// figure wholly in view and unoccluded is measured.  A measurement, not a
+// figure wholly in view and unoccluded is measured (and, where it is not,
+// why).  A measurement, not a
 // test: the crowd's targets are not met yet (docs/limitations.md).
 //
 //   crowd-report [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE]]]]
@@ -80,9 +81,16 @@ int main(int argc, char **argv) {
                 t.by_confidence[bin], t.by_confidence_off_1px[bin],
                 t.by_confidence_off_5px[bin]);
   }
-  for (int k = 0; k < RELDISP_SCENE_MAX_FIGURES; k++)
-    if (t.visible[k])
-      std::printf("figure %d: measured in %d of the %d frames it is in view\n",
-                  k + 1, t.measured[k], t.visible[k]);
+  for (int k = 0; k < RELDISP_SCENE_MAX_FIGURES; k++) {
+    if (!t.visible[k]) continue;
+    const int *why = t.unmeasured[k];
+    std::printf(
+        "figure %d: measured in %d of the %d frames it is in view; of the "
+        "others, its own object invalid in %d, within a wider object in %d, "
+        "partly in objects in %d, in none in %d\n",
+        k + 1, t.measured[k], t.visible[k], why[pair_check::Tally::kOwnInvalid],
+        why[pair_check::Tally::kWithinWider], why[pair_check::Tally::kPartly],
+        why[pair_check::Tally::kInNone]);
+  }
   return 0;
 }

@@ -71,6 +71,11 @@ struct Tally {
   // of those the frames a valid object stood for it.
   int visible[RELDISP_SCENE_MAX_FIGURES] = {};
   int measured[RELDISP_SCENE_MAX_FIGURES] = {};
+  // Of the other frames, why it was not: its own object had no valid
+  // pair; an object over more than half its columns was mostly other
+  // things (a wider region); objects covered less of it; none reached it.
+  enum Unmeasured { kOwnInvalid, kWithinWider, kPartly, kInNone, kWhyCount };
+  int unmeasured[RELDISP_SCENE_MAX_FIGURES][kWhyCount] = {};
   int valid_objects = 0;
   // Valid objects whose disparity (this frame's, not smoothed) is this far
   // from every figure in their columns.
@@ -107,6 +112,22 @@ struct Tally {
   }
 };
 
+// Why figure f, whose own object (object_of) is o or none, was not
+// measured.
+inline Tally::Unmeasured unmeasured_why(const ReldispResult &r,
+                                        const ReldispFigureTruth &f,
+                                        const ReldispObject *o) {
+  if (o) return Tally::kOwnInvalid;
+  const double a = f.leftmost_x[RELDISP_CAMERA_LEFT];
+  const double b = f.rightmost_x[RELDISP_CAMERA_LEFT];
+  double most = 0.0;
+  for (uint32_t k = 0; k < r.n_objects; k++)
+    most = std::max(most, std::min(b, r.objects[k].left.x1) -
+                              std::max(a, r.objects[k].left.x0));
+  if (most > 0.5 * (b - a)) return Tally::kWithinWider;
+  return most > 0.0 ? Tally::kPartly : Tally::kInNone;
+}
+
 inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
                         Tally &tally) {
   const ReldispSceneTruth &t = truths[0];
@@ -138,7 +159,11 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
     if (!f.within_both_views || f.occluded) continue;
     tally.visible[k]++;
     const ReldispObject *o = object_of(r, f);
-    tally.measured[k] += o && o->valid;
+    if (o && o->valid) {
+      tally.measured[k]++;
+      continue;
+    }
+    tally.unmeasured[k][unmeasured_why(r, f, o)]++;
   }
 }
 
