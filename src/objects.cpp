@@ -198,11 +198,12 @@ double pair_gain(const ReldispParams &params, double max_disparity,
       // Pictures that do not correlate near the pair's disparity are not
       // the same thing seen twice, unless they show mostly what does not
       // move.
-      const double moving_share =
-          std::min(l.moving_pixels / std::max(1.0, lw * lh),
-                   r.moving_pixels / std::max(1.0, rw * rh));
-      if (agreement.correlation < kMinimumAgreement)
+      if (agreement.correlation < kMinimumAgreement) {
+        const double moving_share =
+            std::min(l.moving_pixels / std::max(1.0, lw * lh),
+                     r.moving_pixels / std::max(1.0, rw * rh));
         return moving_share < kSparseMotion ? kSparseQuality * quality : 0.0;
+      }
       quality *= 0.5 + 0.5 * agreement.correlation;
     }
   }

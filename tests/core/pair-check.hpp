@@ -118,13 +118,12 @@ inline Tally::Unmeasured unmeasured_why(const ReldispResult &r,
                                         const ReldispFigureTruth &f,
                                         const ReldispObject *o) {
   if (o) return Tally::kOwnInvalid;
-  const double a = f.leftmost_x[RELDISP_CAMERA_LEFT];
-  const double b = f.rightmost_x[RELDISP_CAMERA_LEFT];
   double most = 0.0;
   for (uint32_t k = 0; k < r.n_objects; k++)
-    most = std::max(most, std::min(b, r.objects[k].left.x1) -
-                              std::max(a, r.objects[k].left.x0));
-  if (most > 0.5 * (b - a)) return Tally::kWithinWider;
+    most = std::max(most, columns_shared(f, r.objects[k]));
+  const double width =
+      f.rightmost_x[RELDISP_CAMERA_LEFT] - f.leftmost_x[RELDISP_CAMERA_LEFT];
+  if (most > 0.5 * width) return Tally::kWithinWider;
   return most > 0.0 ? Tally::kPartly : Tally::kInNone;
 }
 

@@ -70,17 +70,23 @@ inline double truth_disparity(const ReldispObject &o,
   return n ? sum / n : f.disparity;
 }
 
+// How many of the figure's columns the object's left-view box covers
+// (negative: how far apart they are).
+inline double columns_shared(const ReldispFigureTruth &f,
+                             const ReldispObject &o) {
+  return std::min(f.rightmost_x[RELDISP_CAMERA_LEFT], o.left.x1) -
+         std::max(f.leftmost_x[RELDISP_CAMERA_LEFT], o.left.x0);
+}
+
 // The object whose left-view box covers most of the figure's columns, or
 // null.
 inline const ReldispObject *object_of(const ReldispResult &r,
                                       const ReldispFigureTruth &f) {
-  const double a = f.leftmost_x[RELDISP_CAMERA_LEFT];
-  const double b = f.rightmost_x[RELDISP_CAMERA_LEFT];
   const ReldispObject *best = nullptr;
   double best_overlap = 0.0;
   for (uint32_t k = 0; k < r.n_objects; k++) {
     const ReldispObject &o = r.objects[k];
-    const double overlap = std::min(b, o.left.x1) - std::max(a, o.left.x0);
+    const double overlap = columns_shared(f, o);
     // Most of the object must be this figure, not the other one.
     if (overlap < 0.6 * (o.left.x1 - o.left.x0)) continue;
     if (overlap > best_overlap) {
