@@ -42,7 +42,9 @@
  * - `disparity` (gdouble): mean of the valid pairs, camera pixels
  * - `leftmost-valid`, `rightmost-valid` (gboolean)
  * - `leftmost-disparity`, `rightmost-disparity` (gdouble): left camera's
- *   extremity minus the right camera's
+ *   extremity minus the right camera's; where the pictures at the extremity
+ *   confirm the pair, the mean with where they fit best, to a fraction of a
+ *   pixel
  * - `relative-distance` (gdouble): (W/2) / (disparity + disparity-offset) =
  *   Z tan(HFOV/2) / baseline, proportional to the distance
  * - `distance` (gdouble, metres): only when baseline and hfov are both set
