@@ -64,6 +64,9 @@ constexpr double kSparseQuality = 0.5;
 // one edge seen twice.
 constexpr double kMinimumExtremityAgreement = 0.5;
 constexpr int kExtremityShiftSlack = 1;
+// Two pairs that the pictures fit well beyond the slack, at shifts within
+// this many px of each other, are one view's edges misplaced together.
+constexpr int kSameShiftSlack = 1;
 // An object's two extremity pairs agree within this many px or this
 // fraction of their disparity (a walker's hands and shoulders stay within
 // 8 %); beyond, one of them is another thing's.  Within kPairsSamePixels
@@ -454,6 +457,9 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   // Each pair left alone, or the two that disagree: the pictures at each
   // extremity say which is one edge seen twice.
   bool agrees[2] = {false, false}, refuted[2] = {false, false};
+  // Where the pictures fit well beyond the slack: how far from the pair
+  // (px), 0 elsewhere.
+  int placed_elsewhere[2] = {0, 0};
   double evidence[2] = {kUnknownEvidence, kUnknownEvidence};
   for (int k = 0; k < 2 && views; k++) {
     if (!*valid[k]) continue;
@@ -463,6 +469,8 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     agrees[k] = a.correlation >= kMinimumExtremityAgreement &&
                 std::abs(a.shift) <= kExtremityShiftSlack;
     refuted[k] = !agrees[k];
+    if (a.correlation >= kMinimumExtremityAgreement && !agrees[k])
+      placed_elsewhere[k] = a.shift;
     evidence[k] = agrees[k] ? a.correlation : kDoubtedEvidence;
     // The motion's edge lies where the filtered difference crosses the
     // threshold, which the noise moves by about a pixel in each view on
@@ -473,8 +481,20 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
           0.5 * (disparity[k] + (std::lround(left_x[k] - right_x[k]) - a.peak));
   }
   if (same) {
+    // Unless the pictures place both edges elsewhere by one shift: then
+    // the two pairs agree because both of one view's edges moved alike.
+    // Along the tape's thin stripes the motion reaches as far as the
+    // columns keep min_pixels moving pixels, which one view's sampling
+    // decides by a few px: a piece of it read 9.5 and 10.4 px at both
+    // ends for 12.7, where the pictures fit 3 px further.  Shifts of
+    // opposite signs say a width, not a place: the bands show what the
+    // mover uncovered, at the background's depth.
+    const bool misplaced_together =
+        placed_elsewhere[0] * placed_elsewhere[1] > 0 &&
+        std::abs(placed_elsewhere[0] - placed_elsewhere[1]) <= kSameShiftSlack;
+    if (misplaced_together) o.leftmost_valid = o.rightmost_valid = 0;
     measure_pairs(params, width, o);
-    return 1.0;
+    return misplaced_together ? 0.0 : 1.0;
   }
   if (views && both && far_apart) {
     // Pairs too far apart for one mover (or seen apart in time): those the

@@ -59,14 +59,15 @@ void test_crowd_no_gross_pairs() {
   g_assert_cmpint(tally.objects_off_5px, ==, 0);
 }
 
-// Where the pictures confirm a pair, it is placed between the pixels by
-// them: over 20 s of the crowd, with the pair's own disparity alone, 28 of
-// 1,395 pairs were off by more than 1 px (2.0 %).  The 99.5 % is
-// not reached yet (docs/limitations.md); 99 % is.
+// The target: 99.5 % of the pairs within 1 px over 20 s of the
+// crowd.  Where the pictures confirm a pair, it is placed between the
+// pixels by them (with the pair's own disparity alone, 28 of 1,395 pairs
+// were off by more than 1 px, 2.0 %), and two pairs the pictures place
+// elsewhere by one shift are refused (9 of 1,435 off before, 0.63 %).
 void test_crowd_pairs_within_a_pixel() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
   g_assert_cmpint(tally.pairs, >, 1000);
-  g_assert_cmpint(100 * tally.off_1px, <=, tally.pairs);
+  g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
 }
 
 // A region that moves in little of its box (the walker's, at times: 3-9 %

@@ -466,10 +466,14 @@ struct Fill {
   // fill, drawn from the fill's left edge, so that the same texture
   // appears in the other view where the fill is shifted.
   uint32_t texture = 0;
+  // Where the texture is drawn from instead, when not -1: a fill over part
+  // of another one, with the same texture, shows it brighter or darker.
+  int texture_origin = -1;
 };
 
 uint8_t textured(const Fill &f, int x, int y) {
-  uint32_t h = static_cast<uint32_t>(x - f.x0) * 73856093u ^
+  const int origin = f.texture_origin >= 0 ? f.texture_origin : f.x0;
+  uint32_t h = static_cast<uint32_t>(x - origin) * 73856093u ^
                static_cast<uint32_t>(y) * 19349663u ^ f.texture * 83492791u;
   h ^= h >> 13;
   h *= 0x5bd1e995u;
@@ -629,6 +633,41 @@ void test_side_by_side_divided() {
   }
 }
 
+// A textured bar at disparity 10 brightens over its middle in the next
+// frame; the right view's brightened part starts and ends 3 px further
+// right than the left view's, as the threshold can place both ends of a
+// thin stripe's motion apart from the pictures (the crowd's tape).  Both
+// pairs read 7 and agree, yet the pictures at both extremities fit 3 px
+// away, at 10: neither stands.  Brightened where the left view's part is,
+// the same bar is measured at 10.
+void test_misplaced_together_refused() {
+  const Fill bar_left{100, 200, 40, 160, 120, 1},
+      bar_right{90, 190, 40, 160, 120, 1};
+  auto brightened = [&](int right_shift) {
+    const Fill part_left{120, 180, 40, 160, 150, 1, 100};
+    const Fill part_right{
+        110 + right_shift, 170 + right_shift, 40, 160, 150, 1, 90};
+    return analyse_frames({{{bar_left}, {bar_right}},
+                           {{bar_left}, {bar_right}},
+                           {{bar_left, part_left}, {bar_right, part_right}}})
+        .back();
+  };
+  const ReldispResult misplaced = brightened(3);
+  g_assert_cmpuint(misplaced.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(misplaced.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  for (uint32_t k = 0; k < misplaced.n_objects; k++) {
+    const ReldispObject &o = misplaced.objects[k];
+    g_test_message("misplaced: pairs %.2f (valid %d) and %.2f (valid %d)",
+                   o.leftmost_disparity, o.leftmost_valid,
+                   o.rightmost_disparity, o.rightmost_valid);
+    g_assert_false(o.valid);
+  }
+  const ReldispResult placed = brightened(0);
+  g_assert_cmpuint(placed.n_objects, ==, 1);
+  g_assert_true(placed.objects[0].valid);
+  g_assert_cmpfloat_with_epsilon(placed.objects[0].raw_disparity, 10.0, 0.5);
+}
+
 // An edge moving less than a pixel is a sliver of motion with no shape to
 // tell its partner by: two slivers on the same rows are not paired, where
 // two bars as far apart are.
@@ -716,6 +755,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
+  g_test_add_func("/objects/misplaced-together-refused",
+                  test_misplaced_together_refused);
   g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
   g_test_add_func("/objects/depth-jump-refused", test_depth_jump_refused);
   g_test_add_func("/objects/ambiguous-partner-refused",
