@@ -286,6 +286,35 @@ void keep_nearer_mover(const ReldispParams &p, int width, ReldispObject &o) {
   reldisp::measure_pairs(p, width, o);
 }
 
+// An object left with one valid pair, whose region holds more than that
+// mover (the figures behind a near walker, a neighbour it touches), is
+// trimmed to the columns the strips show at its pair's depth: its box is
+// the mover's, not the region's.  The other side's extremities, not a
+// pair, become the cut.
+void trim_to_reach(ReldispAnalyzer *a, ReldispObject &o) {
+  if (o.leftmost_valid == o.rightmost_valid) return;
+  const int side = o.leftmost_valid ? 0 : 1;
+  const double d = side == 0 ? o.leftmost_disparity : o.rightmost_disparity;
+  ReldispRegion region{};
+  region.x0 = o.left.x0;
+  region.x1 = o.left.x1;
+  region.y0 = o.left.y0;
+  region.y1 = o.left.y1;
+  const double cut = a->depth_check.reach(region, side, d);
+  if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return;
+  if (side == 0) {
+    o.left.x1 = cut;
+    o.right.x1 = cut - d;
+    o.rightmost_disparity = d;
+    o.left.right_at_border = o.right.right_at_border = 0;
+  } else {
+    o.left.x0 = cut;
+    o.right.x0 = cut - d;
+    o.leftmost_disparity = d;
+    o.left.left_at_border = o.right.left_at_border = 0;
+  }
+}
+
 // An object too doubtful to report a distance for (below min_confidence):
 // still listed, with its boxes and raw pair disparities, but not valid.
 void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
@@ -380,7 +409,10 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
     ReldispObject &o = result->objects[k];
     // Only now: the time offset is estimated from both pairs, which, while
     // it is not known, disagree by a mover's own speeds.
-    if (together) keep_nearer_mover(p, width, o);
+    if (together) {
+      keep_nearer_mover(p, width, o);
+      trim_to_reach(a, o);
+    }
     withhold_if_doubtful(p, width, evidence[k], o);
     o.confidence = reldisp::confidence_of(o, evidence[k]);
   }

@@ -264,4 +264,54 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   return static_cast<double>((box.x0 + best_cut * kStripColumns) * scale_);
 }
 
+double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
+  if (!views_ || width_ < kStripColumns || height_ < 1) return NAN;
+  const Box box = reduced_box(g);
+  const double d = disparity / scale_;
+  const double allowed = agreement(d);
+  // Over the whole range: what lies beyond the mover may be at any depth.
+  int k0, k1;
+  if (!search_window(min_d_, max_d_, k0, k1)) return NAN;
+  const int n = (box.x1 - box.x0) / kStripColumns;
+  const int row_step =
+      std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
+  // Each strip, counted from the extremity inward: +1 it fits the pair's
+  // disparity best, -1 another one clearly better, 0 neither or too few
+  // moving samples.
+  std::vector<int> sides(n, 0);
+  for (int s = 0; s < n; s++) {
+    const int a = side == 0 ? box.x0 + s * kStripColumns
+                            : box.x1 - (s + 1) * kStripColumns;
+    if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1, row_step) <
+        kLeastSamples)
+      continue;
+    const uint32_t at = least_cost(k0, d, allowed, true);
+    const uint32_t elsewhere = least_cost(k0, d, allowed, false);
+    if (at <= elsewhere) sides[s] = 1;
+    if (at >= kClearlyBetter * elsewhere) sides[s] = -1;
+  }
+  // The cut that most strips stand on the right side of: the mover's
+  // before it, the others after it.
+  int best_cut = 0, best_score = INT_MIN, score = 0;
+  for (int s = 0; s < n; s++) score -= sides[s];
+  for (int cut = 0; cut <= n; cut++) {
+    if (score > best_score) {
+      best_score = score;
+      best_cut = cut;
+    }
+    if (cut < n) score += 2 * sides[cut];
+  }
+  int mover = 0, others = 0;
+  for (int s = 0; s < n; s++) {
+    mover += s < best_cut && sides[s] == 1;
+    others += s >= best_cut && sides[s] == -1;
+  }
+  if (mover < kLeastTelling || others < kLeastTelling) return NAN;
+  // The first such cut from the extremity: the box claims no more than
+  // the strips show of the mover.
+  const int column = side == 0 ? box.x0 + best_cut * kStripColumns
+                               : box.x1 - best_cut * kStripColumns;
+  return static_cast<double>(column * scale_);
+}
+
 }  // namespace reldisp

@@ -46,6 +46,13 @@ class DepthCheck {
   double divide(const ReldispRegion &region, double left_disparity,
                 double right_disparity);
 
+  // How far the mover whose extremity pair on side (0: the left-most, 1:
+  // the right-most) of the left view's region is at this disparity (px)
+  // reaches into it: the column where the strips pass from that depth to
+  // others, or NaN when they do not show both (the region may all be
+  // that mover).
+  double reach(const ReldispRegion &region, int side, double disparity);
+
  private:
   // A coarse sample of camera's picture at reduced (x, y): the mean of a
   // few pixels, and whether they move.

@@ -241,7 +241,9 @@ typedef struct
    * differences that are not at a border (px). */
   double vertical_offset;
   /* The object's region in each camera (boxes, borders, moving pixels; the
-   * camera-wide fields as in ReldispResult.cameras). */
+   * camera-wide fields as in ReldispResult.cameras).  With one valid pair
+   * the boxes reach from its extremity only as far as the pictures show
+   * movers at its depth (another mover the region holds cut off). */
   ReldispCameraMotion left;
   ReldispCameraMotion right;
   /* Its first region in ReldispResult.regions[LEFT] and [RIGHT]. */

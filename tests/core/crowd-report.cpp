@@ -86,9 +86,11 @@ int main(int argc, char **argv) {
     const int *why = t.unmeasured[k];
     std::printf(
         "figure %d: measured in %d of the %d frames it is in view; of the "
-        "others, its own object invalid in %d, within a wider object in %d, "
-        "partly in objects in %d, in none in %d\n",
+        "others, its own object invalid in %d, at another depth in %d, "
+        "within a wider object in %d, partly in objects in %d, in none in "
+        "%d\n",
         k + 1, t.measured[k], t.visible[k], why[pair_check::Tally::kOwnInvalid],
+        why[pair_check::Tally::kOwnOtherDepth],
         why[pair_check::Tally::kWithinWider], why[pair_check::Tally::kPartly],
         why[pair_check::Tally::kInNone]);
   }

@@ -17,8 +17,8 @@ core_suites = {
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
-    'side-by-side-divided', 'misplaced-together-refused', 'sliver-not-paired',
-    'depth-jump-refused',
+    'side-by-side-divided', 'one-pair-trimmed-to-its-depth',
+    'misplaced-together-refused', 'sliver-not-paired', 'depth-jump-refused',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'pairs-within-a-pixel',

@@ -68,13 +68,22 @@ struct Tally {
   int off_1px = 0;
   int off_5px = 0;
   // Per figure: frames it was wholly in both views and not occluded, and
-  // of those the frames a valid object stood for it.
+  // of those the frames a valid object stood for it (stands_for).
   int visible[RELDISP_SCENE_MAX_FIGURES] = {};
   int measured[RELDISP_SCENE_MAX_FIGURES] = {};
   // Of the other frames, why it was not: its own object had no valid
-  // pair; an object over more than half its columns was mostly other
-  // things (a wider region); objects covered less of it; none reached it.
-  enum Unmeasured { kOwnInvalid, kWithinWider, kPartly, kInNone, kWhyCount };
+  // pair, or read another depth than the figure's (more than 1 px off:
+  // another mover's pair in its box); an object over more than half its
+  // columns was mostly other things (a wider region); objects covered less
+  // of it; none reached it.
+  enum Unmeasured {
+    kOwnInvalid,
+    kOwnOtherDepth,
+    kWithinWider,
+    kPartly,
+    kInNone,
+    kWhyCount
+  };
   int unmeasured[RELDISP_SCENE_MAX_FIGURES][kWhyCount] = {};
   int valid_objects = 0;
   // Valid objects whose disparity (this frame's, not smoothed) is this far
@@ -112,12 +121,18 @@ struct Tally {
   }
 };
 
+// Whether a valid object over figure f's columns reads its depth: within
+// 1 px of the figure's disparities at the pairs it used.
+inline bool stands_for(const ReldispObject &o, const ReldispFigureTruth &f) {
+  return std::fabs(o.raw_disparity - truth_disparity(o, f)) <= 1.0;
+}
+
 // Why figure f, whose own object (object_of) is o or none, was not
 // measured.
 inline Tally::Unmeasured unmeasured_why(const ReldispResult &r,
                                         const ReldispFigureTruth &f,
                                         const ReldispObject *o) {
-  if (o) return Tally::kOwnInvalid;
+  if (o) return o->valid ? Tally::kOwnOtherDepth : Tally::kOwnInvalid;
   double most = 0.0;
   for (uint32_t k = 0; k < r.n_objects; k++)
     most = std::max(most, columns_shared(f, r.objects[k]));
@@ -158,7 +173,7 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
     if (!f.within_both_views || f.occluded) continue;
     tally.visible[k]++;
     const ReldispObject *o = object_of(r, f);
-    if (o && o->valid) {
+    if (o && o->valid && stands_for(*o, f)) {
       tally.measured[k]++;
       continue;
     }

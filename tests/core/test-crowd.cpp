@@ -73,14 +73,15 @@ void test_crowd_pairs_within_a_pixel() {
 // A region that moves in little of its box (the walker's, at times: 3-9 %
 // of the box moves) shows mostly what does not move, and its pictures
 // correlate poorly at the walker's disparity (0.03-0.28): with such a
-// match refused, the walker of 20 s at noise 1 was measured in 572 of its
-// 599 frames; it is now in 595.
+// match refused, the walker of 20 s at noise 1 had a valid object over
+// its columns in 572 of its 599 frames; it is now in 595, and in 580 that
+// object reads its depth within 1 px (pair_check::stands_for).
 void test_sparse_mover_paired() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_WALK, 20.0);
   g_test_message("measured in %d of %d frames", tally.measured[0],
                  tally.visible[0]);
   g_assert_cmpint(tally.visible[0], >, 500);
-  g_assert_cmpint(100 * tally.measured[0], >=, 98 * tally.visible[0]);
+  g_assert_cmpint(100 * tally.measured[0], >=, 96 * tally.visible[0]);
   g_assert_cmpint(tally.off_5px, ==, 0);
 }
 

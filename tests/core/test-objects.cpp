@@ -633,6 +633,35 @@ void test_side_by_side_divided() {
   }
 }
 
+// The side-by-side movers again, the near one running out of the left
+// view at its right border: its right-most pair cannot be used, and the
+// region's one pair is the far mover's left-most.  The object is trimmed
+// to the columns the strips show at that pair's depth, its box the far
+// mover's [80, 170) and not the region's [80, 320).
+void test_one_pair_trimmed_to_its_depth() {
+  const Fill b_left{80, 170, 40, 160, 120, 1},
+      a_left{170, 320, 40, 160, 150, 2};
+  const Fill b_right{70, 160, 40, 160, 120, 1},
+      a_right{155, 305, 40, 160, 150, 2};
+  const ReldispResult r = analyse_fills({b_left, a_left}, {b_right, a_right});
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  g_assert_true(r.regions[RELDISP_CAMERA_LEFT][0].right_at_border);
+  g_assert_cmpuint(r.n_objects, ==, 1);
+  const ReldispObject &o = r.objects[0];
+  g_test_message("object [%.1f, %.1f) at %.2f px", o.left.x0, o.left.x1,
+                 o.raw_disparity);
+  g_assert_true(o.valid);
+  g_assert_true(o.leftmost_valid && !o.rightmost_valid);
+  g_assert_cmpfloat_with_epsilon(o.raw_disparity, 10.0, 0.5);
+  g_assert_cmpfloat_with_epsilon(o.left.x0, 80.0, 1.0);
+  // Within two strips (16 px) of the edge, never past it into the other.
+  g_assert_cmpfloat(o.left.x1, <=, 170.0);
+  g_assert_cmpfloat(o.left.x1, >=, 154.0);
+  g_assert_cmpfloat_with_epsilon(o.right.x1, o.left.x1 - 10.0, 0.5);
+  g_assert_false(o.left.right_at_border);
+}
+
 // A textured bar at disparity 10 brightens over its middle in the next
 // frame; the right view's brightened part starts and ends 3 px further
 // right than the left view's, as the threshold can place both ends of a
@@ -755,6 +784,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
+  g_test_add_func("/objects/one-pair-trimmed-to-its-depth",
+                  test_one_pair_trimmed_to_its_depth);
   g_test_add_func("/objects/misplaced-together-refused",
                   test_misplaced_together_refused);
   g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
