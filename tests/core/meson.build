@@ -55,7 +55,9 @@ foreach prefix, spec : core_suites
       protocol : 'tap',
       env : test_env,
       timeout : spec[1],
-      suite : 'core',
+      # Each file its own suite as well: CI's sanitizer run leaves out the
+      # long statistical plays (crowd, timing), which the plain build runs.
+      suite : ['core', prefix],
     )
   endforeach
 endforeach
