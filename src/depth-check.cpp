@@ -58,6 +58,29 @@ double agreement(double d) {
   return std::max(kAgreePixels, kAgreeFraction * std::fabs(d));
 }
 
+// Where to cut a row of strips, each +1 (the first mover's side), -1 (the
+// other's) or 0 (neither): the first cut that most strips stand on the
+// right side of.  before: the +1 strips before it; after: the -1 strips
+// from it on.
+int best_cut(const std::vector<int> &sides, int &before, int &after) {
+  const int n = static_cast<int>(sides.size());
+  int cut_at = 0, best_score = INT_MIN, score = 0;
+  for (int s = 0; s < n; s++) score -= sides[s];  // cut at 0: all after
+  for (int cut = 0; cut <= n; cut++) {
+    if (score > best_score) {
+      best_score = score;
+      cut_at = cut;
+    }
+    if (cut < n) score += 2 * sides[cut];
+  }
+  before = after = 0;
+  for (int s = 0; s < n; s++) {
+    before += s < cut_at && sides[s] == 1;
+    after += s >= cut_at && sides[s] == -1;
+  }
+  return cut_at;
+}
+
 }  // namespace
 
 void DepthCheck::prepare(const StereoViews &views,
@@ -244,24 +267,11 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
     if (r >= kClearlyBetter * l) sides[s] = 1;
     if (l >= kClearlyBetter * r) sides[s] = -1;
   }
-  // The cut that most strips stand on the right side of: the left mover's
-  // strips before it, the right mover's after it.
-  int best_cut = -1, best_score = INT_MIN, left_found = 0, right_found = 0;
-  int score = 0;
-  for (int s = 0; s < n; s++) score -= sides[s];  // cut at 0: all right
-  for (int cut = 0; cut <= n; cut++) {
-    if (score > best_score) {
-      best_score = score;
-      best_cut = cut;
-    }
-    if (cut < n) score += 2 * sides[cut];
-  }
-  for (int s = 0; s < n; s++) {
-    left_found += s < best_cut && sides[s] == 1;
-    right_found += s >= best_cut && sides[s] == -1;
-  }
+  // The left mover's strips before the cut, the right mover's after it.
+  int left_found, right_found;
+  const int cut = best_cut(sides, left_found, right_found);
   if (left_found < kLeastTelling || right_found < kLeastTelling) return NAN;
-  return static_cast<double>((box.x0 + best_cut * kStripColumns) * scale_);
+  return static_cast<double>((box.x0 + cut * kStripColumns) * scale_);
 }
 
 double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
@@ -290,27 +300,14 @@ double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
     if (at <= elsewhere) sides[s] = 1;
     if (at >= kClearlyBetter * elsewhere) sides[s] = -1;
   }
-  // The cut that most strips stand on the right side of: the mover's
-  // before it, the others after it.
-  int best_cut = 0, best_score = INT_MIN, score = 0;
-  for (int s = 0; s < n; s++) score -= sides[s];
-  for (int cut = 0; cut <= n; cut++) {
-    if (score > best_score) {
-      best_score = score;
-      best_cut = cut;
-    }
-    if (cut < n) score += 2 * sides[cut];
-  }
-  int mover = 0, others = 0;
-  for (int s = 0; s < n; s++) {
-    mover += s < best_cut && sides[s] == 1;
-    others += s >= best_cut && sides[s] == -1;
-  }
+  // The mover's strips before the cut, the others after it; the first
+  // such cut from the extremity, so that the box claims no more than the
+  // strips show of the mover.
+  int mover, others;
+  const int cut = best_cut(sides, mover, others);
   if (mover < kLeastTelling || others < kLeastTelling) return NAN;
-  // The first such cut from the extremity: the box claims no more than
-  // the strips show of the mover.
-  const int column = side == 0 ? box.x0 + best_cut * kStripColumns
-                               : box.x1 - best_cut * kStripColumns;
+  const int column =
+      side == 0 ? box.x0 + cut * kStripColumns : box.x1 - cut * kStripColumns;
   return static_cast<double>(column * scale_);
 }
 
