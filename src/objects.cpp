@@ -64,6 +64,11 @@ constexpr double kSparseQuality = 0.5;
 // one edge seen twice.
 constexpr double kMinimumExtremityAgreement = 0.5;
 constexpr int kExtremityShiftSlack = 1;
+// Regions whose widths differ more than one mover's would are matched only
+// where the pictures at both extremities agree at least this well, and
+// such a match has at most this quality.
+constexpr double kConfirmedEdgeAgreement = 0.65;
+constexpr double kSideBySideQuality = 0.5;
 // Two pairs that the pictures fit well beyond the slack, at shifts within
 // this many px of each other, are one view's edges misplaced together.
 constexpr int kSameShiftSlack = 1;
@@ -149,6 +154,23 @@ bool clipped_views_agree(const ReldispRegion &l, const ReldispRegion &r,
   return true;
 }
 
+// Whether the pictures at both extremity pairs of l and r (clear of the
+// borders) show one edge seen twice, each at its own pair's disparity:
+// two movers side by side at two depths, whose widths differ by it.
+bool both_edges_confirmed(const ReldispParams &params, const ReldispRegion &l,
+                          const ReldispRegion &r, const StereoViews &views) {
+  const double left_x[2] = {l.x0, l.x1}, right_x[2] = {r.x0, r.x1};
+  for (int side = 0; side < 2; side++) {
+    const Agreement a =
+        extremity_agreement(views, side, left_x[side], right_x[side], l.y0,
+                            l.y1, params.vertical_offset);
+    if (!(a.correlation >= kConfirmedEdgeAgreement) ||
+        std::abs(a.shift) > kExtremityShiftSlack)
+      return false;
+  }
+  return true;
+}
+
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
 double pair_gain(const ReldispParams &params, double max_disparity,
                  const ReldispRegion &l, const ReldispRegion &r,
@@ -180,7 +202,15 @@ double pair_gain(const ReldispParams &params, double max_disparity,
                kWidthSlackPixels + kLargestWidthChange * wider);
   if (!clipped) {
     const double difference = std::fabs(lw - rw);
-    if (difference > allowed) return 0.0;
+    if (difference > allowed) {
+      // Unless the pictures show each side's edge at its own pair: two
+      // movers side by side at two depths (a walker and the part of one
+      // behind it that it does not hide), which find_objects cuts apart
+      // where the strips show both depths.  A match that is two movers is
+      // worth less than one that is one.
+      if (!views || !both_edges_confirmed(params, l, r, *views)) return 0.0;
+      return kSideBySideQuality * (1.0 - 0.5 * std::min(cost, 1.5));
+    }
     cost += difference / allowed;
   } else if (!clipped_views_agree(l, r, allowed)) {
     return 0.0;
@@ -235,6 +265,18 @@ bool match_disparity(const RegionMatch &m, double &d) {
   return clear_disparity(m.left, m.right, d);
 }
 
+// Whether a match's two extremity pairs, where both are clear of the
+// borders, agree on one depth.  A region whose sides are at two depths
+// (a walker and the part of a far one it does not hide) has a mean where
+// nothing is, which is no evidence that a neighbour is the same mover.
+bool sides_agree(const RegionMatch &m) {
+  const ReldispRegion &l = m.left, &r = m.right;
+  if (l.left_at_border || r.left_at_border || l.right_at_border ||
+      r.right_at_border)
+    return true;
+  return !too_far_apart(l.x0 - r.x0, l.x1 - r.x1);
+}
+
 // Neighbouring objects at the same depth, sharing rows and close beside
 // each other, are the pieces of one mover (two swinging arms beside a still
 // torso): one object.
@@ -252,7 +294,7 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
         std::min(a.left.y1, b.left.y1) - std::max(a.left.y0, b.left.y0);
     const double gap = b.left.x0 - a.left.x1;
     const bool same_depth =
-        measured &&
+        measured && sides_agree(a) && sides_agree(b) &&
         std::fabs(da - db) <=
             std::max(kSameDepthPixels, kSameDepthFraction * std::max(da, db));
     // Beside each other: within the larger's width, or within a gap that
@@ -493,6 +535,17 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
         placed_elsewhere[0] * placed_elsewhere[1] > 0 &&
         std::abs(placed_elsewhere[0] - placed_elsewhere[1]) <= kSameShiftSlack;
     if (misplaced_together) o.leftmost_valid = o.rightmost_valid = 0;
+    // One the pictures place elsewhere, at a peak inside the search and
+    // not at its end, where they confirm the other, agrees with it by
+    // chance: a region that joins a figure to a piece of the tape ended
+    // at the tape's edge 2 px from where the pictures put it (frame 169).
+    // Only the confirmed one stands.  A best shift at the search's end is
+    // no place: the band still fits better further on, as the background
+    // it uncovers does.
+    for (int k = 0; k < 2 && !misplaced_together; k++)
+      if (placed_elsewhere[k] &&
+          std::abs(placed_elsewhere[k]) < kExtremitySearch && agrees[1 - k])
+        *valid[k] = 0;
     measure_pairs(params, width, o);
     return misplaced_together ? 0.0 : 1.0;
   }

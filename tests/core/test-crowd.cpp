@@ -49,6 +49,22 @@ void test_no_gross_errors() {
   }
 }
 
+// Two walkers crossing, the near one passing in front of the far one:
+// while they meet, one region holds the near walker and the part of the
+// far one it does not hide, narrower in the right view by their depths'
+// difference.  Each figure in view and unoccluded is measured at its own
+// depth in 80 % of its frames (the target for the crowd).
+void test_cross_both_measured() {
+  const pair_check::Tally tally =
+      play_reported(RELDISP_SCENARIO_CROSS, 2 * kPlayedSeconds);
+  for (int k = 0; k < 2; k++) {
+    g_test_message("figure %d: measured in %d of %d frames", k + 1,
+                   tally.measured[k], tally.visible[k]);
+    g_assert_cmpint(tally.visible[k], >, 300);
+    g_assert_cmpint(100 * tally.measured[k], >=, 80 * tally.visible[k]);
+  }
+}
+
 // The crowd's other targets are not met yet (docs/limitations.md), but no
 // pair it reports may be a wrong partner: a figure's edge joined to
 // another's, the tape's to a figure's.
@@ -260,6 +276,7 @@ int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/crowd/no-gross-errors", test_no_gross_errors);
   g_test_add_func("/crowd/crowd-no-gross-pairs", test_crowd_no_gross_pairs);
+  g_test_add_func("/crowd/cross-both-measured", test_cross_both_measured);
   g_test_add_func("/crowd/pairs-within-a-pixel",
                   test_crowd_pairs_within_a_pixel);
   g_test_add_func("/crowd/sparse-mover-paired", test_sparse_mover_paired);

@@ -633,6 +633,52 @@ void test_side_by_side_divided() {
   }
 }
 
+// Side by side again, the near one far nearer (30 px against 10): it
+// hides 20 px more of the far one in the right view, so the region is
+// 20 px narrower there than in the left view, more than one mover's depth
+// explains.  The pictures at both extremities show each edge at its own
+// pair, so the regions are one another's partners, cut into two objects.
+// Where the right view shows another thing in B's place (another
+// texture), its left edge is not B's seen twice, and nothing is paired.
+void test_side_by_side_at_two_depths() {
+  auto analyse = [](uint32_t b_right_texture) {
+    const Fill b_left{80, 170, 40, 160, 120, 1},
+        a_left{170, 230, 40, 160, 170, 2};
+    const Fill b_right{70, 160, 40, 160, 120, b_right_texture},
+        a_right{140, 200, 40, 160, 170, 2};
+    return analyse_fills({b_left, a_left}, {b_right, a_right});
+  };
+  const ReldispResult r = analyse(1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  std::vector<const ReldispObject *> found;
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    const ReldispObject &o = r.objects[k];
+    g_test_message("object [%.1f, %.1f) pairs %.2f (%d) %.2f (%d)", o.left.x0,
+                   o.left.x1, o.leftmost_disparity, o.leftmost_valid,
+                   o.rightmost_disparity, o.rightmost_valid);
+    if (o.valid) found.push_back(&o);
+  }
+  g_assert_cmpuint(found.size(), ==, 2);
+  // Nearest first.
+  const double disparity[2] = {30.0, 10.0};
+  for (int k = 0; k < 2; k++) {
+    const ReldispObject &o = *found[k];
+    g_assert_cmpfloat_with_epsilon(o.raw_disparity, disparity[k], 0.5);
+    // Cut where B stops showing in both views (left column 150: A hides
+    // the rest of it from the right camera) or up to a strip (8 px) past
+    // where A begins in the left view.
+    const double cut = k == 0 ? o.left.x0 : o.left.x1;
+    g_assert_cmpfloat(cut, >=, 150.0 - 1.0);
+    g_assert_cmpfloat(cut, <=, 170.0 + 8.0);
+    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x1 : o.left.x0,
+                                   k == 0 ? 230.0 : 80.0, 1.0);
+  }
+  const ReldispResult other = analyse(3);
+  for (uint32_t k = 0; k < other.n_objects; k++)
+    g_assert_false(other.objects[k].valid);
+}
+
 // The side-by-side movers again, the near one running out of the left
 // view at its right border: its right-most pair cannot be used, and the
 // region's one pair is the far mover's left-most.  The object is trimmed
@@ -784,6 +830,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
+  g_test_add_func("/objects/side-by-side-at-two-depths",
+                  test_side_by_side_at_two_depths);
   g_test_add_func("/objects/one-pair-trimmed-to-its-depth",
                   test_one_pair_trimmed_to_its_depth);
   g_test_add_func("/objects/misplaced-together-refused",
