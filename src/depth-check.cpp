@@ -215,9 +215,17 @@ bool DepthCheck::search_window(double lo, double hi, int &k0, int &k1) const {
   return k1 >= k0;
 }
 
+bool DepthCheck::ready() const {
+  return views_ && width_ >= kStripColumns && height_ >= 1;
+}
+
+int DepthCheck::cut_row_step(const Box &box) {
+  return std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
+}
+
 bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
                              double disparity) {
-  if (!views_ || width_ < kStripColumns || height_ < 1) return false;
+  if (!ready()) return false;
   const Box box = reduced_box(g);
   const double d = disparity / scale_;
   const double allowed = agreement(d);
@@ -243,7 +251,7 @@ bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
 
 double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
                           double right_disparity) {
-  if (!views_ || width_ < kStripColumns || height_ < 1) return NAN;
+  if (!ready()) return NAN;
   const Box box = reduced_box(g);
   const double dl = left_disparity / scale_, dr = right_disparity / scale_;
   const double allowed_l = agreement(dl), allowed_r = agreement(dr);
@@ -254,8 +262,7 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   // Each strip's side: +1 the left mover's disparity fits clearly better,
   // -1 the right mover's, 0 neither.
   const int n = (box.x1 - box.x0) / kStripColumns;
-  const int row_step =
-      std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
+  const int row_step = cut_row_step(box);
   std::vector<int> sides(n, 0);
   for (int s = 0; s < n; s++) {
     const int a = box.x0 + s * kStripColumns;
@@ -275,7 +282,7 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
 }
 
 double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
-  if (!views_ || width_ < kStripColumns || height_ < 1) return NAN;
+  if (!ready()) return NAN;
   const Box box = reduced_box(g);
   const double d = disparity / scale_;
   const double allowed = agreement(d);
@@ -283,8 +290,7 @@ double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
   int k0, k1;
   if (!search_window(min_d_, max_d_, k0, k1)) return NAN;
   const int n = (box.x1 - box.x0) / kStripColumns;
-  const int row_step =
-      std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
+  const int row_step = cut_row_step(box);
   // Each strip, counted from the extremity inward: +1 it fits the pair's
   // disparity best, -1 another one clearly better, 0 neither or too few
   // moving samples.

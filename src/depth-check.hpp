@@ -67,6 +67,11 @@ class DepthCheck {
     int x0, x1, y0, y1;
   };
   Box reduced_box(const ReldispRegion &g) const;
+  // Whether a frame's views are prepared and wide enough for a strip.
+  bool ready() const;
+  // Every how many rows divide and reach sample a strip, so that a tall
+  // box costs no more rows than a short one (depth-check.cpp).
+  static int cut_row_step(const Box &box);
   // The costs (costs_[i] for disparity k0 + i, reduced px) of camera's
   // strip of reduced columns [a, a + kStripColumns) over every row_step-th
   // row of box against the other view; returns the moving samples they

@@ -154,6 +154,12 @@ bool clipped_views_agree(const ReldispRegion &l, const ReldispRegion &r,
   return true;
 }
 
+// Whether the pictures at an extremity fit at least this well (least)
+// within the slack of the pair's disparity: one edge seen twice.
+bool fits_at_pair(const Agreement &a, double least) {
+  return a.correlation >= least && std::abs(a.shift) <= kExtremityShiftSlack;
+}
+
 // Whether the pictures at both extremity pairs of l and r (clear of the
 // borders) show one edge seen twice, each at its own pair's disparity:
 // two movers side by side at two depths, whose widths differ by it.
@@ -164,9 +170,7 @@ bool both_edges_confirmed(const ReldispParams &params, const ReldispRegion &l,
     const Agreement a =
         extremity_agreement(views, side, left_x[side], right_x[side], l.y0,
                             l.y1, params.vertical_offset);
-    if (!(a.correlation >= kConfirmedEdgeAgreement) ||
-        std::abs(a.shift) > kExtremityShiftSlack)
-      return false;
+    if (!fits_at_pair(a, kConfirmedEdgeAgreement)) return false;
   }
   return true;
 }
@@ -508,8 +512,7 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     const Agreement a =
         extremity_agreement(*views, k, left_x[k], right_x[k], l.y0, l.y1, dy);
     if (!std::isfinite(a.correlation)) continue;
-    agrees[k] = a.correlation >= kMinimumExtremityAgreement &&
-                std::abs(a.shift) <= kExtremityShiftSlack;
+    agrees[k] = fits_at_pair(a, kMinimumExtremityAgreement);
     refuted[k] = !agrees[k];
     if (a.correlation >= kMinimumExtremityAgreement && !agrees[k])
       placed_elsewhere[k] = a.shift;

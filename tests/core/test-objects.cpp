@@ -596,6 +596,14 @@ void test_ambiguous_partner_refused() {
   assert_paired({150, 158, 40, 160, 200}, {140, 148, 40, 160, 200}, 10.0);
 }
 
+// The valid objects of r, in its order (nearest first).
+std::vector<const ReldispObject *> valid_objects(const ReldispResult &r) {
+  std::vector<const ReldispObject *> found;
+  for (uint32_t k = 0; k < r.n_objects; k++)
+    if (r.objects[k].valid) found.push_back(&r.objects[k]);
+  return found;
+}
+
 // Two textured movers side by side at other depths, touching in both
 // views, are one region each; the left-most pair is the one's, the
 // right-most the other's.  Their mean is a depth where nothing is: two
@@ -609,9 +617,7 @@ void test_side_by_side_divided() {
   const ReldispResult r = analyse_fills({b_left, a_left}, {b_right, a_right});
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
-  std::vector<const ReldispObject *> found;
-  for (uint32_t k = 0; k < r.n_objects; k++)
-    if (r.objects[k].valid) found.push_back(&r.objects[k]);
+  std::vector<const ReldispObject *> found = valid_objects(r);
   g_assert_cmpuint(found.size(), ==, 2);
   std::sort(found.begin(), found.end(),
             [](const ReldispObject *x, const ReldispObject *y) {
@@ -651,14 +657,13 @@ void test_side_by_side_at_two_depths() {
   const ReldispResult r = analyse(1);
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
   g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
-  std::vector<const ReldispObject *> found;
   for (uint32_t k = 0; k < r.n_objects; k++) {
     const ReldispObject &o = r.objects[k];
     g_test_message("object [%.1f, %.1f) pairs %.2f (%d) %.2f (%d)", o.left.x0,
                    o.left.x1, o.leftmost_disparity, o.leftmost_valid,
                    o.rightmost_disparity, o.rightmost_valid);
-    if (o.valid) found.push_back(&o);
   }
+  const std::vector<const ReldispObject *> found = valid_objects(r);
   g_assert_cmpuint(found.size(), ==, 2);
   // Nearest first.
   const double disparity[2] = {30.0, 10.0};
@@ -674,9 +679,7 @@ void test_side_by_side_at_two_depths() {
     g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x1 : o.left.x0,
                                    k == 0 ? 230.0 : 80.0, 1.0);
   }
-  const ReldispResult other = analyse(3);
-  for (uint32_t k = 0; k < other.n_objects; k++)
-    g_assert_false(other.objects[k].valid);
+  g_assert_cmpuint(valid_objects(analyse(3)).size(), ==, 0);
 }
 
 // The side-by-side movers again, the near one running out of the left
