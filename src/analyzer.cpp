@@ -607,7 +607,8 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     const reldisp::StereoViews views{
         *frames[0],
         *frames[1],
-        {a->cameras[0].last_pair(), a->cameras[1].last_pair()}};
+        {a->cameras[0].last_pair(), a->cameras[1].last_pair()},
+        noise[0].block_threshold};
     find_objects(a, width, timestamp, times, lens.distorts() ? nullptr : &views,
                  result);
   }

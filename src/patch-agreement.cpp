@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <vector>
 
 namespace reldisp {
 
@@ -131,6 +132,41 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
   return best;
 }
 
+namespace {
+
+// The rows of r0..r1 compared in an extremity's band x0..x1, up to kGrid
+// spread evenly, into ys; how many.  A box's rows hold more than the
+// extremity: beside a swinging arm, the rows of the head and legs show
+// the background in the band, which is at another disparity and makes
+// the mover's own edge look unconfirmed.  Only the rows on which the band
+// moves are taken, unless too few do.
+int extremity_rows(const FramePair &f, int x0, int x1, int r0, int r1,
+                   double moving_level, int (&ys)[kGrid]) {
+  std::vector<int> moving;
+  if (moving_level > 0.0) {
+    const int least = static_cast<int>(std::ceil(moving_level * (x1 - x0)));
+    for (int y = r0; y < r1; y++) {
+      const uint8_t *cur = f.cur_row(y), *ref = f.ref_row(y);
+      int sum = 0;
+      for (int x = x0; x < x1; x++) sum += std::abs(cur[x] - ref[x]);
+      if (sum >= least) moving.push_back(y);
+    }
+  }
+  const int n_moving = static_cast<int>(moving.size());
+  if (n_moving >= kExtremityMinimumRows) {
+    const int ny = std::min(kGrid, n_moving);
+    for (int k = 0; k < ny; k++)
+      ys[k] = moving[static_cast<size_t>((k + 0.5) * n_moving / ny)];
+    return ny;
+  }
+  const int ny = std::min(kGrid, r1 - r0);
+  for (int k = 0; k < ny; k++)
+    ys[k] = r0 + static_cast<int>((k + 0.5) * (r1 - r0) / ny);
+  return ny;
+}
+
+}  // namespace
+
 Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double right_x, double y0, double y1,
                               double vertical_offset) {
@@ -149,11 +185,11 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
   const int r0 = std::max({static_cast<int>(std::ceil(y0)), 0, shift_y});
   const int r1 = std::min(
       {static_cast<int>(std::floor(y1)), a.height, b.height + shift_y});
-  const int nx = x1 - x0, ny = std::min(kGrid, r1 - r0);
-  if (nx < kExtremityMinimumColumns || ny < kExtremityMinimumRows) return none;
+  const int nx = x1 - x0;
+  if (nx < kExtremityMinimumColumns || r1 - r0 < kExtremityMinimumRows)
+    return none;
   int ys[kGrid];
-  for (int k = 0; k < ny; k++)
-    ys[k] = r0 + static_cast<int>((k + 0.5) * (r1 - r0) / ny);
+  const int ny = extremity_rows(a, x0, x1, r0, r1, views.moving_level, ys);
   const double n = nx * ny;
   // The extremity is the current frame's where the mover reaches out
   // there, the reference's where it left from there: in that frame the

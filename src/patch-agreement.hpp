@@ -18,6 +18,10 @@ namespace reldisp {
 struct StereoViews {
   ReldispPlane left, right;
   FramePair motion[2];
+  // The left camera's mean difference (grey levels) over a row of an
+  // extremity's band above which the mover is taken to reach the
+  // extremity on that row; 0 takes every row of the box.
+  double moving_level = 0.0;
 };
 
 struct Agreement {
@@ -45,7 +49,8 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
 // band reaching inwards to the right; 1: the right-most), both current
 // frames and both references tried (StereoViews::motion), compared at the
 // pair's own disparity, the best within kExtremitySearch px.  Rows y0..y1
-// are the left camera's.
+// are the left camera's; of them, those on which the left camera's band
+// moves (StereoViews::moving_level) are compared.
 constexpr int kExtremitySearch = 3;
 Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double right_x, double y0, double y1,

@@ -53,7 +53,8 @@ void test_no_gross_errors() {
 // while they meet, one region holds the near walker and the part of the
 // far one it does not hide, narrower in the right view by their depths'
 // difference.  Each figure in view and unoccluded is measured at its own
-// depth in 80 % of its frames (the target for the crowd).
+// depth in 90 % of its frames (the target for the crowd is 80 %;
+// the walkers are measured in 98.5 % and 97 %).
 void test_cross_both_measured() {
   const pair_check::Tally tally =
       play_reported(RELDISP_SCENARIO_CROSS, 2 * kPlayedSeconds);
@@ -61,7 +62,7 @@ void test_cross_both_measured() {
     g_test_message("figure %d: measured in %d of %d frames", k + 1,
                    tally.measured[k], tally.visible[k]);
     g_assert_cmpint(tally.visible[k], >, 300);
-    g_assert_cmpint(100 * tally.measured[k], >=, 80 * tally.visible[k]);
+    g_assert_cmpint(100 * tally.measured[k], >=, 90 * tally.visible[k]);
   }
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 //
-// The depth check inward of an extremity: a textured mover bears out its
-// own disparity and refutes one it is not at.
+// The pictures' evidence at a mover's extremities: the depth check inward
+// of an extremity (a textured mover bears out its own disparity and
+// refutes one it is not at), and the band compared at an extremity.
 
 #include <glib.h>
 
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "depth-check.hpp"
+#include "patch-agreement.hpp"
 
 namespace {
 
@@ -32,9 +34,10 @@ struct Views {
 };
 
 // A still textured wall far away (disparity 0) and, in front of it, a
-// textured bar over columns [x0, x0 + width) of the left view at
-// disparity, absent from the reference frames: all of it moves.
-void draw(Views &v, int x0, int width, int disparity) {
+// textured bar over columns [x0, x0 + width) and rows [y0, y1) of the left
+// view at disparity, absent from the reference frames: all of it moves.
+void draw(Views &v, int x0, int width, int disparity, int y0 = 40,
+          int y1 = 160) {
   const size_t n = static_cast<size_t>(kWidth) * kHeight;
   v.before.resize(n);
   for (int y = 0; y < kHeight; y++)
@@ -42,7 +45,7 @@ void draw(Views &v, int x0, int width, int disparity) {
       v.before[static_cast<size_t>(y) * kWidth + x] = texture(x, y, 1);
   v.left = v.before;
   v.right = v.before;
-  for (int y = 40; y < 160; y++)
+  for (int y = y0; y < y1; y++)
     for (int u = 0; u < width; u++) {
       const uint8_t value = texture(u, y, 2);
       v.left[static_cast<size_t>(y) * kWidth + x0 + u] = value;
@@ -121,6 +124,41 @@ void test_no_evidence_refutes_nothing() {
       check.contradicts(RELDISP_CAMERA_LEFT, 0, region(150, 156), 30.0));
 }
 
+// A box taller than the mover at its extremity (an arm swinging beside a
+// head and legs that reach less far): on the box's other rows the band
+// shows the wall, at another disparity.  Only the rows on which the band
+// moves are compared, and there the edge is one edge seen twice.
+void test_extremity_band_rows_that_move() {
+  // What the matching takes for one edge seen twice.
+  constexpr double kConfirmed = 0.65;
+  Views v;
+  draw(v, 150, 50, 20, 110, 160);
+  for (int side = 0; side < 2; side++) {
+    const double left_x = side == 0 ? 150.0 : 200.0;
+    v.views.moving_level = 0.0;
+    const reldisp::Agreement every_row = reldisp::extremity_agreement(
+        v.views, side, left_x, left_x - 20.0, 40.0, 160.0, 0.0);
+    v.views.moving_level = 4.0;
+    const reldisp::Agreement moving_rows = reldisp::extremity_agreement(
+        v.views, side, left_x, left_x - 20.0, 40.0, 160.0, 0.0);
+    g_test_message("side %d: every row %.3f, the rows that move %.3f", side,
+                   every_row.correlation, moving_rows.correlation);
+    // The 4 px of the band outside the mover show the wall in both views.
+    g_assert_cmpfloat(every_row.correlation, <, kConfirmed);
+    g_assert_cmpfloat(moving_rows.correlation, >=, kConfirmed);
+    g_assert_cmpint(moving_rows.shift, ==, 0);
+  }
+  // Too few rows move: every row of the box is compared, as before.
+  draw(v, 150, 50, 20, 100, 102);
+  v.views.moving_level = 4.0;
+  const reldisp::Agreement few =
+      reldisp::extremity_agreement(v.views, 0, 150.0, 130.0, 40.0, 160.0, 0.0);
+  v.views.moving_level = 0.0;
+  const reldisp::Agreement all =
+      reldisp::extremity_agreement(v.views, 0, 150.0, 130.0, 40.0, 160.0, 0.0);
+  g_assert_cmpfloat(few.correlation, ==, all.correlation);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -131,5 +169,7 @@ int main(int argc, char **argv) {
                   test_each_frame_read_anew);
   g_test_add_func("/depth-check/no-evidence-refutes-nothing",
                   test_no_evidence_refutes_nothing);
+  g_test_add_func("/depth-check/extremity-band-rows-that-move",
+                  test_extremity_band_rows_that_move);
   return g_test_run();
 }
