@@ -64,6 +64,9 @@ constexpr double kSparseQuality = 0.5;
 // one edge seen twice.
 constexpr double kMinimumExtremityAgreement = 0.5;
 constexpr int kExtremityShiftSlack = 1;
+// Pictures at an extremity with texture that correlate less than this at
+// every shift searched do not show one thing seen twice at all.
+constexpr double kRefutingAgreement = 0.2;
 // Regions whose widths differ more than one mover's would are matched only
 // where the pictures at both extremities agree at least this well, and
 // such a match has at most this quality.
@@ -507,11 +510,14 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   // (px), 0 elsewhere.
   int placed_elsewhere[2] = {0, 0};
   double evidence[2] = {kUnknownEvidence, kUnknownEvidence};
+  // Whether the pictures, with texture to tell, fit nowhere near the pair.
+  bool unlike[2] = {false, false};
   for (int k = 0; k < 2 && views; k++) {
     if (!*valid[k]) continue;
     const Agreement a =
         extremity_agreement(*views, k, left_x[k], right_x[k], l.y0, l.y1, dy);
     if (!std::isfinite(a.correlation)) continue;
+    unlike[k] = a.correlation < kRefutingAgreement;
     agrees[k] = fits_at_pair(a, kMinimumExtremityAgreement);
     refuted[k] = !agrees[k];
     if (a.correlation >= kMinimumExtremityAgreement && !agrees[k])
@@ -537,7 +543,15 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     const bool misplaced_together =
         placed_elsewhere[0] * placed_elsewhere[1] > 0 &&
         std::abs(placed_elsewhere[0] - placed_elsewhere[1]) <= kSameShiftSlack;
-    if (misplaced_together) o.leftmost_valid = o.rightmost_valid = 0;
+    // A mover narrower than the band (the far figure's arm tip, 8-10 px)
+    // has no edges of its own to tell its partner by, only its shape,
+    // which any speck on its rows nearly shares: where the pictures at
+    // both ends fit nowhere, the two pairs agree by chance (at noise 2
+    // such tips read 2.2-8.5 px for 5.5, frames 23, 297 and 301).
+    const bool narrow = std::min(l.x1 - l.x0, r.x1 - r.x0) < kExtremityBand;
+    const bool refused =
+        misplaced_together || (narrow && unlike[0] && unlike[1]);
+    if (refused) o.leftmost_valid = o.rightmost_valid = 0;
     // One the pictures place elsewhere, at a peak inside the search and
     // not at its end, where they confirm the other, agrees with it by
     // chance: a region that joins a figure to a piece of the tape ended
@@ -545,12 +559,12 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // Only the confirmed one stands.  A best shift at the search's end is
     // no place: the band still fits better further on, as the background
     // it uncovers does.
-    for (int k = 0; k < 2 && !misplaced_together; k++)
+    for (int k = 0; k < 2 && !refused; k++)
       if (placed_elsewhere[k] &&
           std::abs(placed_elsewhere[k]) < kExtremitySearch && agrees[1 - k])
         *valid[k] = 0;
     measure_pairs(params, width, o);
-    return misplaced_together ? 0.0 : 1.0;
+    return refused ? 0.0 : 1.0;
   }
   if (views && both && far_apart) {
     // Pairs too far apart for one mover (or seen apart in time): those the

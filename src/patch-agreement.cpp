@@ -33,6 +33,8 @@ constexpr double kMinimumTexture = 4.0;
 // the least of it that says anything.
 constexpr int kExtremityInside = 12;
 constexpr int kExtremityOutside = 4;
+static_assert(kExtremityInside + kExtremityOutside == kExtremityBand,
+              "the band's width is the header's");
 constexpr int kExtremityMinimumColumns = 8;
 constexpr int kExtremityMinimumRows = 4;
 static_assert(int64_t{kGrid} * (kExtremityInside + kExtremityOutside) * 255 *

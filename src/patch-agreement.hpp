@@ -52,6 +52,9 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
 // are the left camera's; of them, those on which the left camera's band
 // moves (StereoViews::moving_level) are compared.
 constexpr int kExtremitySearch = 3;
+// The band's width, px (into the mover and out of it): a mover narrower
+// than it has no edge of its own in the band, only its whole shape.
+constexpr int kExtremityBand = 16;
 Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double right_x, double y0, double y1,
                               double vertical_offset);

@@ -87,6 +87,19 @@ void test_crowd_pairs_within_a_pixel() {
   g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
 }
 
+// At the test source's default noise (2) the 99.5 % is not met yet
+// (docs/limitations.md), but the far figure's arm tip, narrower than the
+// band the pictures are compared in, is no longer paired where the
+// pictures at both its ends fit nowhere: 16 of 1,455 pairs were off by
+// more than 1 px with it, 11 without.
+void test_crowd_pairs_at_noise_2() {
+  const pair_check::Tally tally =
+      play_reported(RELDISP_SCENARIO_CROWD, 20.0, 2.0);
+  g_assert_cmpint(tally.pairs, >, 1000);
+  g_assert_cmpint(tally.off_5px, ==, 0);
+  g_assert_cmpint(100 * tally.off_1px, <=, 1 * tally.pairs);
+}
+
 // A region that moves in little of its box (the walker's, at times: 3-9 %
 // of the box moves) shows mostly what does not move, and its pictures
 // correlate poorly at the walker's disparity (0.03-0.28): with such a
@@ -280,6 +293,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/crowd/cross-both-measured", test_cross_both_measured);
   g_test_add_func("/crowd/pairs-within-a-pixel",
                   test_crowd_pairs_within_a_pixel);
+  g_test_add_func("/crowd/pairs-at-noise-2", test_crowd_pairs_at_noise_2);
   g_test_add_func("/crowd/sparse-mover-paired", test_sparse_mover_paired);
   g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
   g_test_add_func("/crowd/crowd-far-alternative", test_crowd_far_alternative);
