@@ -37,9 +37,7 @@ static_assert(kExtremityInside + kExtremityOutside == kExtremityBand,
               "the band's width is the header's");
 constexpr int kExtremityMinimumColumns = 8;
 constexpr int kExtremityMinimumRows = 4;
-static_assert(int64_t{kGrid} * (kExtremityInside + kExtremityOutside) * 255 *
-                      255 <=
-                  INT32_MAX,
+static_assert(int64_t{kGrid} * kExtremityBand * 255 * 255 <= INT32_MAX,
               "an extremity band's sums of gradient products fit 32 bits");
 
 // What is compared: the horizontal gradient (a central difference), not the
@@ -202,7 +200,7 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
     auto row_of = [reference](const FramePair &f, int y) {
       return reference ? f.ref_row(y) : f.cur_row(y);
     };
-    int va[kGrid * (kExtremityInside + kExtremityOutside)];
+    int va[kGrid * kExtremityBand];
     int64_t sa = 0, saa = 0;
     for (int j = 0; j < ny; j++) {
       const uint8_t *row = row_of(a, ys[j]);
@@ -218,8 +216,7 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
     if (var_a < kMinimumTexture * kMinimumTexture) continue;
     // The right picture's band, wide enough for every shift, read once.
     const int span = nx + 2 * kExtremitySearch;
-    int vb_band[kGrid *
-                (kExtremityInside + kExtremityOutside + 2 * kExtremitySearch)];
+    int vb_band[kGrid * (kExtremityBand + 2 * kExtremitySearch)];
     for (int j = 0; j < ny; j++) {
       const uint8_t *row = row_of(b, ys[j] - shift_y);
       for (int u = 0; u < span; u++)
