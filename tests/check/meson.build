@@ -42,6 +42,15 @@ check_suites = {
   ]],
 }
 
+# Cases whose pass depends on the pipeline keeping up with the system clock
+# (live sources into a synchronised sink) run alone: beside other tests under
+# the sanitizers a live camera's frame arrives late and its pair goes stale,
+# which is the load, not the element.
+real_time_cases = [
+  'test_live_pipeline_runs_clean', 'test_live_source_and_jpegenc',
+  'test_camera_removed_while_playing', 'test_truth_messages_and_live',
+]
+
 foreach name, spec : check_suites
   exe = executable(name + '-check',
     files(spec[0]),
@@ -58,6 +67,7 @@ foreach name, spec : check_suites
       env : env,
       timeout : 180,
       suite : 'elements',
+      is_parallel : not real_time_cases.contains(case),
       depends : [reldisp_plugin, test_plugin_links],
     )
   endforeach
