@@ -45,6 +45,11 @@ core_suites = {
   ]],
 }
 
+# Statistical plays of a minute of video or more in one case, which the
+# sanitizer run leaves out with the crowd and timing files (five minutes and
+# more under the sanitizers); the plain build runs them.
+long_plays = ['objects/smoothing']
+
 foreach prefix, spec : core_suites
   exe = executable('test-' + prefix,
     files(spec[0]),
@@ -59,7 +64,7 @@ foreach prefix, spec : core_suites
       timeout : spec[1],
       # Each file its own suite as well: CI's sanitizer run leaves out the
       # long statistical plays (crowd, timing), which the plain build runs.
-      suite : ['core', prefix],
+      suite : ['core', prefix] + (long_plays.contains(prefix + '/' + case) ? ['long'] : []),
     )
   endforeach
 endforeach
