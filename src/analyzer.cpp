@@ -220,9 +220,13 @@ void prepare_depth_check(ReldispAnalyzer *a, const reldisp::StereoViews &views,
 
 // An extremity pair whose disparity the pictures inward of it, in either
 // view, do not have is two movers' edges, not one edge seen twice.
+// pictures_refute: whether the pictures at each extremity did not confirm
+// its pair (confirm_extremity_pairs).
 void refuse_contradicted_pairs(ReldispAnalyzer *a,
                                const reldisp::RegionMatch &m, int width,
-                               ReldispObject &o) {
+                               ReldispObject &o,
+                               const bool (&pictures_refute)[2]) {
+  const bool both = o.leftmost_valid && o.rightmost_valid;
   int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
   const double disparity[2] = {o.leftmost_disparity, o.rightmost_disparity};
   bool refused = false;
@@ -236,6 +240,13 @@ void refuse_contradicted_pairs(ReldispAnalyzer *a,
       refused = true;
     }
   }
+  // Two pairs that agreed stood by each other: with one refused, the
+  // other stands on its own pictures (the crowd at noise 2, frame 40: a
+  // region over the tape and two figures read 15.0 px at both ends, where
+  // nothing is, the pictures at both ends fitting nowhere).
+  if (refused && both)
+    for (int side = 0; side < 2; side++)
+      if (*valid[side] && pictures_refute[side]) *valid[side] = 0;
   if (refused) reldisp::measure_pairs(a->params, width, o);
 }
 
@@ -374,13 +385,16 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
       ReldispObject &o = result->objects[n++];
       fill_object(p, width, region_motion(result->cameras[0], m.left),
                   region_motion(result->cameras[1], m.right), o);
+      bool pictures_refute[2] = {false, false};
       evidence[n - 1] =
-          m.quality * reldisp::confirm_extremity_pairs(p, width, together, o);
+          m.quality * reldisp::confirm_extremity_pairs(p, width, together, o,
+                                                       &pictures_refute);
       // The pictures are matched where a pair is in doubt: little evidence
       // for it, or regions joined into one object.
       const bool doubtful = evidence[n - 1] < kDoubtfulEvidence ||
                             m.left_count > 1 || m.right_count > 1;
-      if (together && doubtful) refuse_contradicted_pairs(a, m, width, o);
+      if (together && doubtful)
+        refuse_contradicted_pairs(a, m, width, o, pictures_refute);
       o.left_region = m.left_first;
       o.right_region = m.right_first;
       pieces_left[n - 1] = m.left_count;

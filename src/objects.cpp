@@ -487,7 +487,8 @@ void measure_pairs(const ReldispParams &params, int width, ReldispObject &o) {
 }
 
 double confirm_extremity_pairs(const ReldispParams &params, int width,
-                               const StereoViews *views, ReldispObject &o) {
+                               const StereoViews *views, ReldispObject &o,
+                               bool (*pictures_refute)[2]) {
   const ReldispCameraMotion &l = o.left, &r = o.right;
   int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
   double *refined[2] = {&o.leftmost_disparity, &o.rightmost_disparity};
@@ -507,8 +508,10 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   // extremity say which is one edge seen twice.
   bool agrees[2] = {false, false}, refuted[2] = {false, false};
   // Where the pictures fit well beyond the slack: how far from the pair
-  // (px), 0 elsewhere.
+  // (px), 0 elsewhere; and whether that is a place, a peak short of the
+  // search's end.
   int placed_elsewhere[2] = {0, 0};
+  bool placed_inside[2] = {false, false};
   double evidence[2] = {kUnknownEvidence, kUnknownEvidence};
   // Whether the pictures, with texture to tell, fit nowhere near the pair.
   bool unlike[2] = {false, false};
@@ -520,8 +523,31 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     unlike[k] = a.correlation < kRefutingAgreement;
     agrees[k] = fits_at_pair(a, kMinimumExtremityAgreement);
     refuted[k] = !agrees[k];
-    if (a.correlation >= kMinimumExtremityAgreement && !agrees[k])
+    if (pictures_refute) (*pictures_refute)[k] = refuted[k];
+    if (a.correlation >= kMinimumExtremityAgreement && !agrees[k]) {
       placed_elsewhere[k] = a.shift;
+      placed_inside[k] = std::abs(a.shift) < kExtremitySearch;
+    }
+    // Two pairs that agree stand by each other, unless the pictures place
+    // one elsewhere; best at the search's end nearer than the pair, they
+    // may fit further on, as far as a faint edge's threshold misplaces it
+    // (the crowd at noise 2, frame 461: a figure's edge at 12.1 px read 9.1
+    // beside another's at 9.0, the pictures fitting 3 px nearer).  A peak
+    // short of the wider search's end is a place.  Not farther than the
+    // pair: there the band shows the background the mover uncovers, which
+    // fits at its own depth (a mover at 3.4 px before a wall at 0).
+    if (same && !agrees[k] && a.shift == -kExtremitySearch) {
+      const Agreement further =
+          extremity_agreement(*views, k, left_x[k], right_x[k], l.y0, l.y1, dy,
+                              kWidestExtremitySearch);
+      if (std::isfinite(further.correlation) &&
+          further.correlation >= kMinimumExtremityAgreement &&
+          further.shift <= -kExtremitySearch &&
+          further.shift > -kWidestExtremitySearch) {
+        placed_elsewhere[k] = further.shift;
+        placed_inside[k] = true;
+      }
+    }
     evidence[k] = agrees[k] ? a.correlation : kDoubtedEvidence;
     // The motion's edge lies where the filtered difference crosses the
     // threshold, which the noise moves by about a pixel in each view on
@@ -560,9 +586,7 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // no place: the band still fits better further on, as the background
     // it uncovers does.
     for (int k = 0; k < 2 && !refused; k++)
-      if (placed_elsewhere[k] &&
-          std::abs(placed_elsewhere[k]) < kExtremitySearch && agrees[1 - k])
-        *valid[k] = 0;
+      if (placed_inside[k] && agrees[1 - k]) *valid[k] = 0;
     measure_pairs(params, width, o);
     return refused ? 0.0 : 1.0;
   }

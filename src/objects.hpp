@@ -33,8 +33,12 @@ void measure_pairs(const ReldispParams &params, int width, ReldispObject &o);
 // extremity; refuses a pair the pictures refute where the pairs disagree,
 // places each pair they confirm between the pixels, measures the pairs
 // again, and returns how well the pairs are borne out, 0..1.
+// pictures_refute, when not null, receives for the left-most and the
+// right-most pair whether the pictures, with texture to tell, do not
+// confirm it (false where they were not compared).
 double confirm_extremity_pairs(const ReldispParams &params, int width,
-                               const StereoViews *views, ReldispObject &o);
+                               const StereoViews *views, ReldispObject &o,
+                               bool (*pictures_refute)[2] = nullptr);
 
 // o's confidence once its pairs are final: evidence (match quality times
 // what confirm_extremity_pairs returned) for the valid pairs it has.

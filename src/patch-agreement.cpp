@@ -169,7 +169,8 @@ int extremity_rows(const FramePair &f, int x0, int x1, int r0, int r1,
 
 Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double right_x, double y0, double y1,
-                              double vertical_offset) {
+                              double vertical_offset, int search) {
+  search = std::clamp(search, 1, kWidestExtremitySearch);
   const FramePair &a = views.motion[0], &b = views.motion[1];
   const Agreement none{std::numeric_limits<double>::quiet_NaN(), 0};
   const int shift_x = static_cast<int>(std::lround(left_x - right_x));
@@ -180,8 +181,8 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
   int x1 = side == 0 ? edge + kExtremityInside : edge + kExtremityOutside;
   // Inside both pictures at every searched shift, with the gradient's
   // neighbours.
-  x0 = std::max({x0, 1, shift_x + kExtremitySearch + 1});
-  x1 = std::min({x1, a.width - 1, b.width + shift_x - kExtremitySearch - 1});
+  x0 = std::max({x0, 1, shift_x + search + 1});
+  x1 = std::min({x1, a.width - 1, b.width + shift_x - search - 1});
   const int r0 = std::max({static_cast<int>(std::ceil(y0)), 0, shift_y});
   const int r1 = std::min(
       {static_cast<int>(std::floor(y1)), a.height, b.height + shift_y});
@@ -215,20 +216,19 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
     const double var_a = saa / n - mean_a * mean_a;
     if (var_a < kMinimumTexture * kMinimumTexture) continue;
     // The right picture's band, wide enough for every shift, read once.
-    const int span = nx + 2 * kExtremitySearch;
-    int vb_band[kGrid * (kExtremityBand + 2 * kExtremitySearch)];
+    const int span = nx + 2 * search;
+    int vb_band[kGrid * (kExtremityBand + 2 * kWidestExtremitySearch)];
     for (int j = 0; j < ny; j++) {
       const uint8_t *row = row_of(b, ys[j] - shift_y);
       for (int u = 0; u < span; u++)
-        vb_band[j * span + u] =
-            detail(row, x0 - shift_x - kExtremitySearch + u);
+        vb_band[j * span + u] = detail(row, x0 - shift_x - search + u);
     }
-    double curve[2 * kExtremitySearch + 1];
-    for (int t = -kExtremitySearch; t <= kExtremitySearch; t++) {
+    double curve[2 * kWidestExtremitySearch + 1];
+    for (int t = -search; t <= search; t++) {
       // 32 bits hold the band's sums (above): a narrower, quicker loop.
       int32_t sb = 0, sbb = 0, sab = 0;
       for (int j = 0; j < ny; j++) {
-        const int *vb_row = vb_band + j * span + t + kExtremitySearch;
+        const int *vb_row = vb_band + j * span + t + search;
         for (int i = 0; i < nx; i++) {
           const int vb = vb_row[i];
           sb += vb;
@@ -238,20 +238,20 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
       }
       const double mean_b = sb / n;
       const double var_b = sbb / n - mean_b * mean_b;
-      curve[t + kExtremitySearch] =
+      curve[t + search] =
           var_b > 0.0 ? (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b)
                       : -1.0;
     }
-    for (int t = -kExtremitySearch; t <= kExtremitySearch; t++) {
-      const double c = curve[t + kExtremitySearch];
+    for (int t = -search; t <= search; t++) {
+      const double c = curve[t + search];
       if (std::isfinite(best.correlation) &&
           (c < best.correlation ||
            (c == best.correlation && std::abs(t) >= std::abs(best.shift))))
         continue;
       best = {c, t, static_cast<double>(t)};
-      if (std::abs(t) < kExtremitySearch)
-        best.peak = t + parabola_peak(curve[t + kExtremitySearch - 1], c,
-                                      curve[t + kExtremitySearch + 1]);
+      if (std::abs(t) < search)
+        best.peak =
+            t + parabola_peak(curve[t + search - 1], c, curve[t + search + 1]);
     }
   }
   return best;

@@ -48,15 +48,18 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
 // cameras' pictures in a band at the extremity (side 0: the left-most, the
 // band reaching inwards to the right; 1: the right-most), both current
 // frames and both references tried (StereoViews::motion), compared at the
-// pair's own disparity, the best within kExtremitySearch px.  Rows y0..y1
-// are the left camera's; of them, those on which the left camera's band
-// moves (StereoViews::moving_level) are compared.
+// pair's own disparity, the best within search px (kExtremitySearch, or
+// up to kWidestExtremitySearch to see where pictures best at its end fit).
+// Rows y0..y1 are the left camera's; of them, those on which the left
+// camera's band moves (StereoViews::moving_level) are compared.
 constexpr int kExtremitySearch = 3;
+constexpr int kWidestExtremitySearch = 6;
 // The band's width, px (into the mover and out of it): a mover narrower
 // than it has no edge of its own in the band, only its whole shape.
 constexpr int kExtremityBand = 16;
 Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double right_x, double y0, double y1,
-                              double vertical_offset);
+                              double vertical_offset,
+                              int search = kExtremitySearch);
 
 }  // namespace reldisp

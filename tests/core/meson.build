@@ -19,7 +19,8 @@ core_suites = {
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
     'side-by-side-divided', 'side-by-side-at-two-depths',
     'one-pair-trimmed-to-its-depth',
-    'misplaced-together-refused', 'sliver-not-paired', 'depth-jump-refused',
+    'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
+    'sliver-not-paired', 'depth-jump-refused',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'cross-both-measured',
