@@ -64,8 +64,10 @@ foreach prefix, spec : core_suites
       env : test_env,
       timeout : spec[1],
       # Each file its own suite as well: CI's sanitizer run leaves out the
-      # long statistical plays (crowd, timing), which the plain build runs.
-      suite : ['core', prefix] + (long_plays.contains(prefix + '/' + case) ? ['long'] : []),
+      # long statistical plays (crowd, timing, long), which the plain build
+      # runs.
+      suite : ['core', prefix] +
+        (long_plays.contains(prefix + '/' + case) ? ['long'] : []),
     )
   endforeach
 endforeach
