@@ -34,6 +34,16 @@ if host_machine.cpu_family() == 'x86_64' and cxx.has_argument('-mavx2')
   core_cpp_args += ['-DRELDISP_HAVE_AVX2_KERNELS']
 endif
 
+# The synthetic scene's noise pass, vectorised: without errno and trap
+# semantics, which keep the compiler from it (the values are the same).
+scene_noise = static_library('reldisp-scene-noise',
+  files('scene-noise.cpp'),
+  cpp_args : core_cpp_args + ['-fno-math-errno', '-fno-trapping-math'],
+  gnu_symbol_visibility : 'hidden',
+  pic : true,
+)
+core_objects += scene_noise.extract_all_objects(recursive : false)
+
 # Static and position independent: linked into the plugin and the tests,
 # with only the C API visible.
 reldisp_core = static_library('reldisp-core',

@@ -12,11 +12,13 @@
 #include <exception>
 #include <limits>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "lens.hpp"
 #include "reldisp-scene.h"
+#include "scene-noise.hpp"
 
 namespace {
 
@@ -32,21 +34,28 @@ constexpr double kTorsoHalfWidth = 0.15;
 constexpr double kShoulderS = 0.17, kShoulderY = 1.42;
 constexpr double kArmLength = 0.55, kArmRadius = 0.045;
 constexpr double kHeadY = 1.6, kHeadRadius = 0.11;
+// The rectangle of a figure's plane that holds every body part, with arms at
+// any angle: |s| <= kFigureReach, 0 <= y <= kFigureTop.
+constexpr double kFigureReach = kShoulderS + kArmLength + kArmRadius;
+constexpr double kFigureTop = kShoulderY + kArmLength + kArmRadius;
+constexpr double kLowestHand = kShoulderY - kArmLength - kArmRadius;
+static_assert(kFigureTop > kHeadY + kHeadRadius &&
+                  kFigureReach > kTorsoHalfWidth && kLowestHand > 0.0,
+              "the rectangle holds the head, torso and arms; legs start "
+              "at the floor");
+// Beyond rounding: a point this far outside a part's bounds is outside it.
+constexpr double kBoundsSlack = 1e-9;
 
-uint64_t splitmix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-double unit(uint64_t h) { return (h >> 11) * (1.0 / 9007199254740992.0); }
+using reldisp::scene_noise::splitmix;
+using reldisp::scene_noise::unit;
 
 // A tiling value-noise texture, generated once, sampled bilinearly.
 class Texture {
  public:
   Texture(uint32_t seed, int size, double mean, double contrast, double stripes)
       : size_(size), texels_(static_cast<size_t>(size) * size) {
+    if (size < 8 || (size & (size - 1)) != 0)
+      throw std::invalid_argument("texture size must be a power of two");
     std::vector<double> acc(texels_.size(), 0.0);
     double amplitude = 1.0, total = 0.0;
     for (int cell = size / 4; cell >= 2; cell /= 2) {
@@ -98,10 +107,8 @@ class Texture {
   }
 
  private:
-  int wrap(long i) const {
-    const long m = i % size_;
-    return static_cast<int>(m < 0 ? m + size_ : m);
-  }
+  // The sizes are powers of two: the mask is i modulo size, negative i too.
+  int wrap(long i) const { return static_cast<int>(i & (size_ - 1)); }
   double texel(int x, int y) const {
     return texels_[static_cast<size_t>(y) * size_ + x];
   }
@@ -123,7 +130,8 @@ struct Figure {
 struct FigureGeometry {
   Figure figure;
   double cos_yaw, sin_yaw;
-  double arm[2][4];  // shoulder and hand: ax, ay, bx, by
+  double arm[2][4];         // shoulder and hand: ax, ay, bx, by
+  double arm_bounds[2][4];  // s0, s1, y0, y1 of each arm's capsule
 };
 
 struct Camera {
@@ -199,19 +207,29 @@ FigureGeometry geometry_of(const Figure &f) {
   g.figure = f;
   g.cos_yaw = std::cos(f.yaw);
   g.sin_yaw = std::sin(f.yaw);
-  for (int side = 0; side < 2; side++)
+  for (int side = 0; side < 2; side++) {
+    const double *a = g.arm[side];
     arm_ends(f, side, g.arm[side][0], g.arm[side][1], g.arm[side][2],
              g.arm[side][3]);
+    const double reach = kArmRadius + kBoundsSlack;
+    g.arm_bounds[side][0] = std::min(a[0], a[2]) - reach;
+    g.arm_bounds[side][1] = std::max(a[0], a[2]) + reach;
+    g.arm_bounds[side][2] = std::min(a[1], a[3]) - reach;
+    g.arm_bounds[side][3] = std::max(a[1], a[3]) + reach;
+  }
   return g;
 }
 
 // 0 outside; otherwise a body part: 1 legs, 2 torso, 3 head, 4 arms.
 int body_part(const FigureGeometry &g, double s, double y) {
+  if (y < 0.0 || y > kFigureTop + kBoundsSlack) return 0;
   if (y > kHeadY - kHeadRadius &&
       s * s + (y - kHeadY) * (y - kHeadY) <= kHeadRadius * kHeadRadius)
     return 3;
   for (int side = 0; side < 2; side++) {
-    const double *a = g.arm[side];
+    const double *a = g.arm[side], *bounds = g.arm_bounds[side];
+    if (s < bounds[0] || s > bounds[1] || y < bounds[2] || y > bounds[3])
+      continue;
     if (in_capsule(s, y, a[0], a[1], a[2], a[3], kArmRadius)) return 4;
   }
   if (std::fabs(s) <= kTorsoHalfWidth && y >= 0.85 && y <= 1.45) return 2;
@@ -220,14 +238,25 @@ int body_part(const FigureGeometry &g, double s, double y) {
   return 0;
 }
 
-}  // namespace
-
-struct _ReldispScene {
-  ReldispSceneParams params;
+// The surfaces: fixed, the same in every scene, so made once in a process
+// (each source element and each test case makes its own scene).
+struct Textures {
   Texture wall{11, 1024, 118, 45, 0};
   Texture cloth{23, 512, 150, 55, 18};
   Texture skin{37, 256, 178, 14, 0};
   Texture trousers{41, 256, 72, 20, 0};
+};
+
+const Textures &shared_textures() {
+  static const Textures textures;
+  return textures;
+}
+
+}  // namespace
+
+struct _ReldispScene {
+  ReldispSceneParams params;
+  const Textures &textures = shared_textures();
   std::string last_error;
   std::vector<uint8_t> ids;
   std::vector<float> values;
@@ -427,13 +456,6 @@ PixelBox band_pixels(const Camera &cam, int width, int height) {
 
 PixelBox figure_pixels(const Camera &cam, const Figure &f, bool shadow,
                        int width, int height) {
-  constexpr double kReach = kShoulderS + kArmLength + kArmRadius;
-  constexpr double kTop = kShoulderY + kArmLength + kArmRadius;
-  constexpr double kBottom = kShoulderY - kArmLength - kArmRadius;
-  static_assert(
-      kTop > kHeadY + kHeadRadius && kReach > kTorsoHalfWidth && kBottom > 0.0,
-      "the rectangle holds the head, torso and arms; legs start "
-      "at the floor");
   // The rectangle's outline, sampled along its edges: a distorting lens
   // bends them, and the image of the outline bounds the image of the inside.
   const int samples = cam.lens.distorts() ? 16 : 1;
@@ -441,9 +463,12 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, bool shadow,
   bool in_front = true;
   for (int k = 0; k <= samples; k++) {
     const double t = static_cast<double>(k) / samples;
-    const double s_along = -kReach + 2 * kReach * t, y_along = kTop * t;
-    const double points[4][2] = {
-        {s_along, 0.0}, {s_along, kTop}, {-kReach, y_along}, {kReach, y_along}};
+    const double s_along = -kFigureReach + 2 * kFigureReach * t,
+                 y_along = kFigureTop * t;
+    const double points[4][2] = {{s_along, 0.0},
+                                 {s_along, kFigureTop},
+                                 {-kFigureReach, y_along},
+                                 {kFigureReach, y_along}};
     for (const auto &pt : points)
       in_front &= b.add(cam, figure_point(f, pt[0], pt[1]));
   }
@@ -465,61 +490,81 @@ struct Sample {
   double value;
 };
 
-// Only the figures whose bit is set in candidates can be hit; the wall
-// value, when known, is passed as wall (NaN: cast it).
-// Bit n of candidates stands for the tape.
-Sample cast(const _ReldispScene &scene, const Scenery &scenery,
-            const Camera &cam, const FigureGeometry *figures, int n, double u,
-            double v, unsigned candidates = ~0u,
-            double wall = std::numeric_limits<double>::quiet_NaN()) {
-  // Ray direction in world coordinates, through the ideal image point that
-  // the lens shows at (u, v).
-  reldisp::undistort_point(cam.lens, u, v);
-  const double xc = (u - cam.cx) / cam.focal, yc = -(v - cam.cy) / cam.focal;
-  const double cs = cam.cos_yaw, sn = cam.sin_yaw;
-  const Vec3 dir{xc * cs + sn, yc, -xc * sn + cs};
-  const Vec3 &o = cam.position;
+// Where a ray from o along dir meets a figure's plane: the distance along
+// the ray and the position s across the figure.  Not valid where it misses
+// the plane, meets it behind the camera, or passes wider than any body part
+// reaches: none of those can be hit.
+struct PlaneHit {
+  double k, s;
+  bool valid;
+};
 
+PlaneHit plane_hit(const FigureGeometry &g, const Vec3 &o, const Vec3 &dir) {
+  const Figure &f = g.figure;
+  const Vec3 normal{-g.sin_yaw, 0.0, g.cos_yaw};
+  const double denom = normal.x * dir.x + normal.z * dir.z;
+  if (std::fabs(denom) < 1e-9) return {0.0, 0.0, false};
+  const double k = (normal.x * (f.x - o.x) + normal.z * (f.z - o.z)) / denom;
+  if (k <= 0) return {k, 0.0, false};
+  const Vec3 p{o.x + k * dir.x, 0.0, o.z + k * dir.z};
+  const double s = (p.x - f.x) * g.cos_yaw + (p.z - f.z) * g.sin_yaw;
+  return {k, s, std::fabs(s) <= kFigureReach + kBoundsSlack};
+}
+
+// Where a ray meets the tape's plane, within the tape's length.
+struct BandHit {
+  double k, centre;
+  bool valid, white;
+};
+
+BandHit band_hit(const Scenery &scenery, const Vec3 &o, const Vec3 &dir) {
+  if (!scenery.band || !(dir.z > 1e-9)) return {0.0, 0.0, false, false};
+  const double k = (kBandDepth - o.z) / dir.z;
+  const double x = o.x + k * dir.x;
+  if (!(std::fabs(x) <= kBandHalfLength)) return {k, 0.0, false, false};
+  // Red and white stripes, 20 cm each.
+  const bool white = static_cast<long>(std::floor(x / 0.2)) & 1;
+  return {k, band_centre(x, scenery.t), true, white};
+}
+
+// What a ray shows, given where it meets each candidate figure's plane
+// (hits, indexed by figure) and the tape's.  Only the figures whose bit is
+// set in candidates can be hit; bit n stands for the tape.  The wall value,
+// when known, is passed as wall (NaN: cast it).
+Sample shade(const _ReldispScene &scene, const Scenery &scenery, const Vec3 &o,
+             const Vec3 &dir, const FigureGeometry *figures, int n,
+             const PlaneHit *hits, const BandHit &band, unsigned candidates,
+             double wall) {
   double nearest = std::numeric_limits<double>::infinity();
   Sample hit{0, 0.0};
   for (int i = 0; i < n; i++) {
     if (!(candidates >> i & 1u)) continue;
-    const FigureGeometry &g = figures[i];
-    const Figure &f = g.figure;
-    const Vec3 normal{-g.sin_yaw, 0.0, g.cos_yaw};
-    const double denom = normal.x * dir.x + normal.z * dir.z;
-    if (std::fabs(denom) < 1e-9) continue;
-    const double k = (normal.x * (f.x - o.x) + normal.z * (f.z - o.z)) / denom;
-    if (k <= 0 || k >= nearest) continue;
-    const Vec3 p{o.x + k * dir.x, o.y + k * dir.y, o.z + k * dir.z};
-    const double s = (p.x - f.x) * g.cos_yaw + (p.z - f.z) * g.sin_yaw;
-    const int part = body_part(g, s, p.y);
+    const PlaneHit &h = hits[i];
+    if (!h.valid || h.k >= nearest) continue;
+    const double y = o.y + h.k * dir.y;
+    const int part = body_part(figures[i], h.s, y);
     if (!part) continue;
-    nearest = k;
-    const double tu = (s + 1.0) * 256, tv = p.y * 256;
+    nearest = h.k;
+    const double tu = (h.s + 1.0) * 256, tv = y * 256;
     double value;
     switch (part) {
       case 1:
-        value = scene.trousers.at(tu, tv);
+        value = scene.textures.trousers.at(tu, tv);
         break;
       case 3:
-        value = scene.skin.at(tu, tv);
+        value = scene.textures.skin.at(tu, tv);
         break;
       default:
-        value = scene.cloth.at(tu + 97 * i, tv);
+        value = scene.textures.cloth.at(tu + 97 * i, tv);
         break;
     }
     hit = {1 + i, value};
   }
-  if (scenery.band && (candidates >> n & 1u) && dir.z > 1e-9) {
-    const double k = (kBandDepth - o.z) / dir.z;
-    const double x = o.x + k * dir.x, y = o.y + k * dir.y;
-    if (k < nearest && std::fabs(x) <= kBandHalfLength &&
-        std::fabs(y - band_centre(x, scenery.t)) <= kBandHalfHeight) {
-      nearest = k;
-      // Red and white stripes, 20 cm each.
-      const bool white = static_cast<long>(std::floor(x / 0.2)) & 1;
-      hit = {1 + n, white ? 215.0 : 95.0};
+  if (band.valid && (candidates >> n & 1u) && band.k < nearest) {
+    const double y = o.y + band.k * dir.y;
+    if (std::fabs(y - band.centre) <= kBandHalfHeight) {
+      nearest = band.k;
+      hit = {1 + n, band.white ? 215.0 : 95.0};
     }
   }
   if (hit.id != 0) return hit;
@@ -531,11 +576,11 @@ Sample cast(const _ReldispScene &scene, const Scenery &scenery,
   if (!std::isnan(wall)) {
     hit.value = wall;
   } else if (on_floor) {
-    hit.value = scene.wall.at((fx + 4.0) * 160 + 517, fz * 160);
+    hit.value = scene.textures.wall.at((fx + 4.0) * 160 + 517, fz * 160);
   } else {
     const double k = (scenery.wall_depth - o.z) / dir.z;
     const double wx = o.x + k * dir.x, wy = o.y + k * dir.y;
-    hit.value = scene.wall.at((wx + 4.0) * 128, (wy + 1.0) * 128);
+    hit.value = scene.textures.wall.at((wx + 4.0) * 128, (wy + 1.0) * 128);
   }
   if (on_floor) {
     for (int i = 0; i < n; i++) {
@@ -543,6 +588,8 @@ Sample cast(const _ReldispScene &scene, const Scenery &scenery,
       const Figure &f = figures[i].figure;
       const double dx = (fx - f.x - kShadowOffsetX) / kShadowRadiusX;
       const double dz = (fz - f.z - kShadowOffsetZ) / kShadowRadiusZ;
+      // Either alone at 1 or more puts the point outside: no square root.
+      if (std::fabs(dx) >= 1.0 || std::fabs(dz) >= 1.0) continue;
       const double r = std::sqrt(dx * dx + dz * dz);
       if (r >= 1.0) continue;
       const double darkness = std::min(1.0, (1.0 - r) / kShadowRim);
@@ -552,10 +599,30 @@ Sample cast(const _ReldispScene &scene, const Scenery &scenery,
   return hit;
 }
 
-double gaussian(uint64_t key) {
-  const double u1 = std::max(unit(splitmix(key)), 1e-300);
-  const double u2 = unit(splitmix(key ^ 0xa5a5a5a5a5a5a5a5ULL));
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
+// The ray through the ideal image point that the lens shows at (u, v), in
+// world coordinates.
+Vec3 ray_direction(const Camera &cam, double u, double v) {
+  reldisp::undistort_point(cam.lens, u, v);
+  const double xc = (u - cam.cx) / cam.focal, yc = -(v - cam.cy) / cam.focal;
+  const double cs = cam.cos_yaw, sn = cam.sin_yaw;
+  return {xc * cs + sn, yc, -xc * sn + cs};
+}
+
+// What the camera shows at (u, v).
+Sample cast(const _ReldispScene &scene, const Scenery &scenery,
+            const Camera &cam, const FigureGeometry *figures, int n, double u,
+            double v, unsigned candidates = ~0u,
+            double wall = std::numeric_limits<double>::quiet_NaN()) {
+  const Vec3 dir = ray_direction(cam, u, v);
+  PlaneHit hits[RELDISP_SCENE_MAX_FIGURES];
+  for (int i = 0; i < n; i++)
+    if (candidates >> i & 1u)
+      hits[i] = plane_hit(figures[i], cam.position, dir);
+  const BandHit band = (candidates >> n & 1u)
+                           ? band_hit(scenery, cam.position, dir)
+                           : BandHit{0.0, 0.0, false, false};
+  return shade(scene, scenery, cam.position, dir, figures, n, hits, band,
+               candidates, wall);
 }
 
 // A soft lens: values (width x height) blurred by a Gaussian of sigma px,
@@ -758,6 +825,28 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
           bits |= 1u << i;
       return bits;
     };
+    // Without a distorting lens a ray's direction across depends on its
+    // column alone and its direction up on its row alone: where the rays
+    // meet each figure's plane and the tape's is found once per column.
+    const bool pinhole = !cam.lens.distorts();
+    std::vector<Vec3> column_rays, row_rays;
+    std::vector<PlaneHit> column_hits;
+    std::vector<BandHit> column_bands;
+    if (pinhole) {
+      column_rays.resize(width);
+      row_rays.resize(height);
+      column_hits.resize(static_cast<size_t>(width) * std::max(n, 1));
+      column_bands.resize(width);
+      for (int x = 0; x < width; x++) {
+        const Vec3 dir = column_rays[x] = ray_direction(cam, x + 0.5, 0.5);
+        for (int k = 0; k < n; k++)
+          column_hits[static_cast<size_t>(x) * n + k] =
+              plane_hit(figures[k], cam.position, dir);
+        column_bands[x] = band_hit(scenery, cam.position, dir);
+      }
+      for (int y = 0; y < height; y++)
+        row_rays[y] = ray_direction(cam, 0.5, y + 0.5);
+    }
     for (int y = 0; y < height; y++) {
       for (int x = 0; x < width; x++) {
         const size_t i = static_cast<size_t>(y) * width + x;
@@ -767,8 +856,15 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
           scene->values[i] = wall.values[i];
           continue;
         }
-        const Sample s = cast(*scene, scenery, cam, figures, n, x + 0.5,
-                              y + 0.5, candidates, wall.values[i]);
+        const Sample s =
+            pinhole
+                ? shade(*scene, scenery, cam.position,
+                        Vec3{column_rays[x].x, row_rays[y].y, column_rays[x].z},
+                        figures, n,
+                        column_hits.data() + static_cast<size_t>(x) * n,
+                        column_bands[x], candidates, wall.values[i])
+                : cast(*scene, scenery, cam, figures, n, x + 0.5, y + 0.5,
+                       candidates, wall.values[i]);
         scene->ids[i] = static_cast<uint8_t>(s.id);
         scene->values[i] = static_cast<float>(s.value);
       }
@@ -804,13 +900,14 @@ ReldispStatus reldisp_scene_render(ReldispScene *scene, ReldispCamera view,
                  static_cast<uint64_t>(view));
     for (int y = 0; y < height; y++) {
       uint8_t *row = luma + static_cast<ptrdiff_t>(y) * luma_stride;
-      for (int x = 0; x < width; x++) {
-        const size_t i = static_cast<size_t>(y) * width + x;
-        double v = scene->values[i] * gain;
-        if (p.noise > 0)
-          v += p.noise * gaussian(frame_key ^ (static_cast<uint64_t>(i) << 1));
-        row[x] = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
-      }
+      const size_t first = static_cast<size_t>(y) * width;
+      if (p.noise > 0)
+        reldisp::scene_noise::noisy_row(scene->values.data() + first, gain,
+                                        p.noise, frame_key, first, width, row);
+      else
+        for (int x = 0; x < width; x++)
+          row[x] =
+              reldisp::scene_noise::grey_level(scene->values[first + x] * gain);
       if (surface)
         std::memcpy(surface + static_cast<ptrdiff_t>(y) * surface_stride,
                     scene->ids.data() + static_cast<size_t>(y) * width, width);

@@ -121,6 +121,9 @@ foreach case : ['mjpeg', 'mjpeg-still', 'mixed', 'h264', 'distortion']
     # Long runs of code that the core and element suites also cover: kept
     # out of the sanitizer runs of suite e2e.
     suite : 'webcam',
+    # The longest runs start first, so that none is left running alone at
+    # the end of a parallel run.
+    priority : 10,
     depends : [reldisp_plugin, test_plugin_links],
   )
 endforeach

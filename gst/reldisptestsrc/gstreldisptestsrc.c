@@ -350,7 +350,9 @@ gst_reldisp_test_src_class_init (GstRelDispTestSrcClass * klass)
   /**
    * GstRelDispTestSrc:is-live:
    *
-   * Act as a live source (frames on the clock, like a camera).
+   * Act as a live source (frames on the clock, like a camera).  The
+   * latency, a frame period, is known once the caps are set; a latency
+   * message says when.
    */
   g_object_class_install_property (gobject_class, PROP_IS_LIVE,
       g_param_spec_boolean ("is-live", "Is live", "Act as a live source",
@@ -628,6 +630,8 @@ gst_reldisp_test_src_set_caps (GstBaseSrc * src, GstCaps * caps)
 {
   GstRelDispTestSrc *self = GST_RELDISP_TEST_SRC (src);
   GstVideoInfo info;
+  GstClockTime period;
+  gboolean period_changed;
   gsize size;
 
   if (!gst_video_info_from_caps (&info, caps) ||
@@ -659,11 +663,17 @@ gst_reldisp_test_src_set_caps (GstBaseSrc * src, GstCaps * caps)
   }
   self->info = info;
   self->have_info = TRUE;
+  period = gst_util_uint64_scale (GST_SECOND, GST_VIDEO_INFO_FPS_D (&info),
+      GST_VIDEO_INFO_FPS_N (&info));
   GST_OBJECT_LOCK (self);
-  self->frame_period = GST_VIDEO_INFO_FPS_N (&info) > 0 ?
-      gst_util_uint64_scale (GST_SECOND, GST_VIDEO_INFO_FPS_D (&info),
-      GST_VIDEO_INFO_FPS_N (&info)) : GST_CLOCK_TIME_NONE;
+  period_changed = period != self->frame_period;
+  self->frame_period = period;
   GST_OBJECT_UNLOCK (self);
+  /* A live pipeline may have asked for the latency before the caps were
+   * known (the query then fails): it asks again. */
+  if (period_changed && gst_base_src_is_live (src))
+    gst_element_post_message (GST_ELEMENT (src),
+        gst_message_new_latency (GST_OBJECT (src)));
   /* GstBaseSrc allocates output buffers of the block size. */
   gst_base_src_set_blocksize (src, GST_VIDEO_INFO_SIZE (&info));
   return TRUE;

@@ -4,6 +4,12 @@ bench_core = executable('bench-core',
 )
 benchmark('core', bench_core, timeout : 600)
 
+bench_scene = executable('bench-scene',
+  files('bench-scene.cpp'),
+  dependencies : [reldisp_core_dep],
+)
+benchmark('scene', bench_scene, timeout : 600)
+
 gst_app_dep = dependency('gstreamer-app-1.0', version : gst_req)
 bench_element = executable('bench-element',
   files('bench-element.c'),

@@ -11,7 +11,7 @@ core_suites = {
   ]],
   'scene' : ['test-scene.cpp', 120, [
     'deterministic', 'parallel-geometry', 'convergence-geometry',
-    'vertical-shift', 'scenarios-move', 'bad-arguments',
+    'vertical-shift', 'scenarios-move', 'bad-arguments', 'noise-rows-exact',
   ]],
   'objects' : ['test-objects.cpp', 300, [
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
@@ -68,6 +68,9 @@ foreach prefix, spec : core_suites
       # runs.
       suite : ['core', prefix] +
         (long_plays.contains(prefix + '/' + case) ? ['long'] : []),
+      # Started early, after the webcam runs (tests/meson.build).
+      priority : (prefix in ['crowd', 'timing'] or
+        long_plays.contains(prefix + '/' + case)) ? 5 : 0,
     )
   endforeach
 endforeach

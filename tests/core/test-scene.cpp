@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 //
 // The synthetic scene: determinism and its projection geometry, checked
-// against positions computed by hand from the pinhole model.
+// against positions computed by hand from the pinhole model; its noise pass
+// against the C library's deviates.
 
 #include <glib.h>
 
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "reldisp-scene.h"
+#include "scene-noise.hpp"
 
 namespace {
 
@@ -195,6 +197,44 @@ void test_bad_arguments() {
                   ==, RELDISP_OK);
 }
 
+// The row pass gives noisy_grey()'s grey levels exactly: on brightnesses
+// across and beyond 0..255, and in each row on a pixel whose noise puts it
+// on a rounding boundary, which only the C library's deviate settles.
+void test_noise_rows_exact() {
+  namespace noise = reldisp::scene_noise;
+  constexpr int kRow = 640, kRows = 1500;
+  std::vector<float> clean(kRow);
+  std::vector<uint8_t> row(kRow);
+  int differing = 0;
+  for (int r = 0; r < kRows; r++) {
+    const uint64_t frame_key = noise::splitmix(static_cast<uint64_t>(r));
+    const uint64_t first = static_cast<uint64_t>(r) * 997;
+    auto key_of = [&](int x) { return frame_key ^ ((first + x) << 1); };
+    for (int x = 0; x < kRow; x++)
+      clean[x] = static_cast<float>(
+          -20.0 + 300.0 * noise::unit(noise::splitmix(key_of(x) + 17)));
+    // The sigma that brings this pixel to half a grey level above a whole
+    // one.
+    const int x = r % kRow;
+    const double g = noise::gaussian(key_of(x));
+    const double whole = std::round(clean[x]) + (g > 0 ? 2 : -2);
+    const double sigma = (whole + 0.5 - clean[x]) / g;
+    noise::noisy_row(clean.data(), 1.0, sigma, frame_key, first, kRow,
+                     row.data());
+    for (int k = 0; k < kRow; k++)
+      differing += row[k] != noise::noisy_grey(clean[k], sigma, key_of(k));
+  }
+  g_test_message("%d pixels, %d on a rounding boundary: %d differing",
+                 kRows * kRow, kRows, differing);
+  g_assert_cmpint(differing, ==, 0);
+  g_assert_cmpint(noise::grey_level(NAN), ==, 0);
+  g_assert_cmpint(noise::grey_level(-0.6), ==, 0);
+  g_assert_cmpint(noise::grey_level(2.5), ==, 3);
+  g_assert_cmpint(noise::grey_level(2.4999999), ==, 2);
+  g_assert_cmpint(noise::grey_level(254.5), ==, 255);
+  g_assert_cmpint(noise::grey_level(1e300), ==, 255);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -205,5 +245,6 @@ int main(int argc, char **argv) {
   g_test_add_func("/scene/vertical-shift", test_vertical_shift);
   g_test_add_func("/scene/scenarios-move", test_scenarios_move);
   g_test_add_func("/scene/bad-arguments", test_bad_arguments);
+  g_test_add_func("/scene/noise-rows-exact", test_noise_rows_exact);
   return g_test_run();
 }

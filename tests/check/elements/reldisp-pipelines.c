@@ -69,10 +69,32 @@ launch (const gchar * description)
   return pipeline;
 }
 
+/* Waits for a latency message from element: a live source posts one when
+ * its caps set its latency, which a query before them could not give. */
+static gboolean
+wait_for_latency_message (GstElement * pipeline, GstElement * element)
+{
+  GstBus *bus = gst_element_get_bus (pipeline);
+  gint64 deadline = g_get_monotonic_time () + 10 * G_TIME_SPAN_SECOND;
+  gboolean seen = FALSE;
+
+  while (!seen && g_get_monotonic_time () < deadline) {
+    GstMessage *msg = gst_bus_timed_pop_filtered (bus, 100 * GST_MSECOND,
+        GST_MESSAGE_LATENCY);
+
+    if (msg) {
+      seen = GST_MESSAGE_SRC (msg) == GST_OBJECT (element);
+      gst_message_unref (msg);
+    }
+  }
+  gst_object_unref (bus);
+  return seen;
+}
+
 /* The live pipeline of the docs: two live test cameras into reldisp into a
- * synchronised sink.  The sources report a frame of latency, the pipeline
- * raises no warning (no "add queues", no processing deadline), and the
- * pairs are analysed. */
+ * synchronised sink.  The sources report a frame of latency once their caps
+ * are set (and say so on the bus), the pipeline raises no warning (no "add
+ * queues", no processing deadline), and the pairs are analysed. */
 GST_START_TEST (test_live_pipeline_runs_clean)
 {
   const guint frames = 90;
@@ -93,6 +115,8 @@ GST_START_TEST (test_live_pipeline_runs_clean)
       GST_STATE_CHANGE_FAILURE);
   fail_unless (gst_element_get_state (pipeline, NULL, NULL,
           10 * GST_SECOND) != GST_STATE_CHANGE_FAILURE);
+  fail_unless (wait_for_latency_message (pipeline, left),
+      "no latency message from the left source");
   fail_unless (gst_element_query (left, query));
   gst_query_parse_latency (query, &live, &min, &max);
   fail_unless (live);
