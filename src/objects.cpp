@@ -82,6 +82,16 @@ constexpr int kSameShiftSlack = 1;
 constexpr double kPairsAgreePixels = 2.0;
 constexpr double kPairsAgreeFraction = 0.08;
 constexpr double kPairsSamePixels = 1.0;
+// A confirmed pair is placed at the mean of the motion's edge and the
+// pictures' (kPicturesShare of the way to the pictures'); on a mover no
+// taller than a thin band may be (a tape, kBandThickness blocks), at
+// kThinPicturesShare.  The motion's edge is where the threshold is crossed,
+// which the noise moves on each row; over the band's 20-odd rows the noise
+// averages out less than the pictures' detail does (the crowd's tape at
+// noise 2: 4 of the 9 pairs off by more than 1 px, 2 at three to one).
+constexpr double kPicturesShare = 0.5;
+constexpr double kThinPicturesShare = 0.75;
+constexpr double kThinMoverRows = kBandThickness * kBlockSize;
 // What a pair's evidence is taken to be where the pictures could not be
 // compared (too flat, too near a border), and for a pair the pictures do
 // not confirm that stands all the same (its partner is no better).
@@ -552,10 +562,13 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // The motion's edge lies where the filtered difference crosses the
     // threshold, which the noise moves by about a pixel in each view on
     // its own; the pictures' detail at the edge places it apart from the
-    // threshold.  Where they confirm the pair, it is their mean.
-    if (agrees[k])
-      *refined[k] =
-          0.5 * (disparity[k] + (std::lround(left_x[k] - right_x[k]) - a.peak));
+    // threshold.  Where they confirm the pair, it is between the two.
+    if (agrees[k]) {
+      const double pictures = std::lround(left_x[k] - right_x[k]) - a.peak;
+      const bool thin = std::min(l.y1 - l.y0, r.y1 - r.y0) <= kThinMoverRows;
+      const double share = thin ? kThinPicturesShare : kPicturesShare;
+      *refined[k] = (1.0 - share) * disparity[k] + share * pictures;
+    }
   }
   if (same) {
     // Unless the pictures place both edges elsewhere by one shift: then

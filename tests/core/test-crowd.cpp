@@ -87,20 +87,21 @@ void test_crowd_pairs_within_a_pixel() {
   g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
 }
 
-// At the test source's default noise (2) the 99.5 % is not met yet
-// (docs/limitations.md), but the far figure's arm tip, narrower than the
-// band the pictures are compared in, is no longer paired where the
-// pictures at both its ends fit nowhere: 16 of 1,455 pairs were off by
-// more than 1 px with it, 11 without; and a pair that agrees with the
+// At the test source's default noise (2): the far figure's arm tip,
+// narrower than the band the pictures are compared in, is no longer paired
+// where the pictures at both its ends fit nowhere (16 of 1,455 pairs were
+// off by more than 1 px with it, 11 without); a pair that agrees with the
 // other one is dropped where the pictures, searched further, place it
 // elsewhere, and one the depth check leaves alone stands only on its
-// pictures: 9 of 1,449.
+// pictures (9 of 1,449); a thin mover's pairs are placed nearer the
+// pictures' edges (7 of 1,453).
 void test_crowd_pairs_at_noise_2() {
   const pair_check::Tally tally =
       play_reported(RELDISP_SCENARIO_CROWD, 20.0, 2.0);
   g_assert_cmpint(tally.pairs, >, 1000);
   g_assert_cmpint(tally.off_5px, ==, 0);
-  g_assert_cmpint(1000 * tally.off_1px, <=, 7 * tally.pairs);
+  // 99.5 % within 1 px.
+  g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
 }
 
 // A region that moves in little of its box (the walker's, at times: 3-9 %
