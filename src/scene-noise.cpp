@@ -18,6 +18,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoTo52 = 4503599627370496.0;
 constexpr uint64_t kTwoTo52Bits = 0x4330000000000000ULL;
+// Box-Muller's two uniforms: the hashes of a key and of the key with these
+// bits flipped, the first kept off zero for its logarithm.
+constexpr uint64_t kSecondHashBits = 0xa5a5a5a5a5a5a5a5ULL;
+constexpr double kLeastFirstUniform = 1e-300;
 // Pixels per call of the polynomial pass.
 constexpr int kBatch = 64;
 // Far above what the polynomials are off by (a few units in the last
@@ -58,7 +62,7 @@ RELDISP_NOISE_INLINE double unit_by_parts(uint64_t h) {
   const uint64_t bits = h >> 11;
   const double high = small_to_double(bits >> 21);
   const double low = small_to_double(bits & 0x1fffffULL);
-  return (high * 2097152.0 + low) * (1.0 / 9007199254740992.0);
+  return (high * 2097152.0 + low) * kUnitScale;
 }
 
 // ln(u) for u in (0, 1), u normal: the exponent, and atanh's series for the
@@ -122,9 +126,10 @@ RELDISP_NOISE_CLONES
 void approximate_gaussians(uint64_t frame_key, uint64_t first, int count,
                            double *out) {
   for (int i = 0; i < count; i++) {
-    const uint64_t key = frame_key ^ ((first + i) << 1);
-    const double u1 = std::max(unit_by_parts(splitmix(key)), 1e-300);
-    const double u2 = unit_by_parts(splitmix(key ^ 0xa5a5a5a5a5a5a5a5ULL));
+    const uint64_t key = pixel_key(frame_key, first + i);
+    const double u1 =
+        std::max(unit_by_parts(splitmix(key)), kLeastFirstUniform);
+    const double u2 = unit_by_parts(splitmix(key ^ kSecondHashBits));
     out[i] = std::sqrt(std::max(-2.0 * log_unit(u1), 0.0)) * cos_turns(u2);
   }
 }
@@ -139,8 +144,8 @@ uint8_t grey_level(double v) {
 }
 
 double gaussian(uint64_t key) {
-  const double u1 = std::max(unit(splitmix(key)), 1e-300);
-  const double u2 = unit(splitmix(key ^ 0xa5a5a5a5a5a5a5a5ULL));
+  const double u1 = std::max(unit(splitmix(key)), kLeastFirstUniform);
+  const double u2 = unit(splitmix(key ^ kSecondHashBits));
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
 }
 
@@ -163,7 +168,7 @@ void noisy_row(const float *clean, double gain, double sigma,
       out[start + i] =
           from_half > doubt
               ? grey_level(noisy)
-              : noisy_grey(v, sigma, frame_key ^ ((first + start + i) << 1));
+              : noisy_grey(v, sigma, pixel_key(frame_key, first + start + i));
     }
   }
 }

@@ -19,9 +19,13 @@ inline uint64_t splitmix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// The top 53 bits of a hash as a number in [0, 1).
-inline double unit(uint64_t h) {
-  return (h >> 11) * (1.0 / 9007199254740992.0);
+// The top 53 bits of a hash as a number in [0, 1): their value times this.
+constexpr double kUnitScale = 1.0 / 9007199254740992.0;  // 2^-53
+inline double unit(uint64_t h) { return (h >> 11) * kUnitScale; }
+
+// The noise key of pixel index (y * width + x) in the frame of frame_key.
+inline uint64_t pixel_key(uint64_t frame_key, uint64_t index) {
+  return frame_key ^ (index << 1);
 }
 
 // The standard normal deviate of key: Box-Muller on two hashes of it, with
@@ -36,10 +40,9 @@ uint8_t grey_level(double v);
 uint8_t noisy_grey(double clean, double sigma, uint64_t key);
 
 // noisy_grey() of each of count pixels of clean brightness clean[i] * gain,
-// the key of pixel i being
-// frame_key ^ ((first + i) << 1).  The deviates are first taken from
-// polynomials, a few at a time; a pixel whose grey level they leave in
-// doubt is worked out again with gaussian(), so that the result is
+// the key of pixel i being pixel_key(frame_key, first + i).  The deviates are
+// first taken from polynomials, a few at a time; a pixel whose grey level they
+// leave in doubt is worked out again with gaussian(), so that the result is
 // noisy_grey()'s exactly.
 void noisy_row(const float *clean, double gain, double sigma,
                uint64_t frame_key, uint64_t first, int count, uint8_t *out);

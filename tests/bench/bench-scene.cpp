@@ -127,8 +127,8 @@ int main(int argc, char **argv) {
     t0 = Clock::now();
     for (int f = 0; f < frames; f++)
       for (size_t i = 0; i < luma.size(); i++)
-        luma[i] =
-            noise::noisy_grey(clean[i], 2.0, noise::splitmix(f) ^ (i << 1));
+        luma[i] = noise::noisy_grey(clean[i], 2.0,
+                                    noise::pixel_key(noise::splitmix(f), i));
     reference_ms.push_back(ms_since(t0) / frames);
     checksum += luma[luma.size() / 2];
   }

@@ -209,7 +209,7 @@ void test_noise_rows_exact() {
   for (int r = 0; r < kRows; r++) {
     const uint64_t frame_key = noise::splitmix(static_cast<uint64_t>(r));
     const uint64_t first = static_cast<uint64_t>(r) * 997;
-    auto key_of = [&](int x) { return frame_key ^ ((first + x) << 1); };
+    auto key_of = [&](int x) { return noise::pixel_key(frame_key, first + x); };
     for (int x = 0; x < kRow; x++)
       clean[x] = static_cast<float>(
           -20.0 + 300.0 * noise::unit(noise::splitmix(key_of(x) + 17)));
