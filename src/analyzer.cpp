@@ -218,6 +218,16 @@ void prepare_depth_check(ReldispAnalyzer *a, const reldisp::StereoViews &views,
   a->depth_check.prepare(views, thresholds, search);
 }
 
+// A match the pictures bear out on one side only: the other side's pair
+// is no edge seen twice (one view shows a mover behind the near one that
+// the other view shows less of), and is not reported.
+void keep_edge_only(const ReldispParams &p, int width,
+                    const reldisp::RegionMatch &m, ReldispObject &o) {
+  if (m.edge_only < 0) return;
+  (m.edge_only == 0 ? o.rightmost_valid : o.leftmost_valid) = 0;
+  reldisp::measure_pairs(p, width, o);
+}
+
 // An extremity pair whose disparity the pictures inward of it, in either
 // view, do not have is two movers' edges, not one edge seen twice.
 // pictures_refute: whether the pictures at each extremity did not confirm
@@ -385,6 +395,7 @@ void find_objects(ReldispAnalyzer *a, int width, int64_t timestamp,
       ReldispObject &o = result->objects[n++];
       fill_object(p, width, region_motion(result->cameras[0], m.left),
                   region_motion(result->cameras[1], m.right), o);
+      keep_edge_only(p, width, m, o);
       bool pictures_refute[2] = {false, false};
       evidence[n - 1] =
           m.quality * reldisp::confirm_extremity_pairs(p, width, together, o,

@@ -64,12 +64,11 @@ constexpr double kSparseQuality = 0.5;
 // one edge seen twice.
 constexpr double kMinimumExtremityAgreement = 0.5;
 constexpr int kExtremityShiftSlack = 1;
-// Pictures at an extremity with texture that correlate less than this at
-// every shift searched do not show one thing seen twice at all.
-constexpr double kRefutingAgreement = 0.2;
 // Regions whose widths differ more than one mover's would are matched only
-// where the pictures at both extremities agree at least this well, and
-// such a match has at most this quality.
+// where the pictures at an extremity agree at least this well (at both, or
+// at the near mover's edge alone), and such a match has at most this
+// quality.  A mover too narrow for edges of its own needs as much at one of
+// its ends.
 constexpr double kConfirmedEdgeAgreement = 0.65;
 constexpr double kSideBySideQuality = 0.5;
 // Two pairs that the pictures fit well beyond the slack, at shifts within
@@ -173,25 +172,44 @@ bool fits_at_pair(const Agreement &a, double least) {
   return a.correlation >= least && std::abs(a.shift) <= kExtremityShiftSlack;
 }
 
-// Whether the pictures at both extremity pairs of l and r (clear of the
-// borders) show one edge seen twice, each at its own pair's disparity:
-// two movers side by side at two depths, whose widths differ by it.
-bool both_edges_confirmed(const ReldispParams &params, const ReldispRegion &l,
-                          const ReldispRegion &r, const StereoViews &views) {
+// Which extremity pairs of l and r (clear of the borders) the pictures
+// show as one edge seen twice, each at its own pair's disparity: bit 0 the
+// left-most, bit 1 the right-most.
+int edges_confirmed(const ReldispParams &params, const ReldispRegion &l,
+                    const ReldispRegion &r, const StereoViews &views) {
   const double left_x[2] = {l.x0, l.x1}, right_x[2] = {r.x0, r.x1};
+  int confirmed = 0;
   for (int side = 0; side < 2; side++) {
     const Agreement a =
         extremity_agreement(views, side, left_x[side], right_x[side], l.y0,
                             l.y1, params.vertical_offset);
-    if (!fits_at_pair(a, kConfirmedEdgeAgreement)) return false;
+    if (fits_at_pair(a, kConfirmedEdgeAgreement)) confirmed |= 1 << side;
   }
-  return true;
+  return confirmed;
+}
+
+// Whether the pair on the side other than near_side (0: the left-most, 1:
+// the right-most) can be where one view shows a mover behind the near
+// one's edge that the other view shows less of.  The far mover's edge
+// shows in one view and is hidden behind the near mover in the other, so
+// that pair lies between the far mover's disparity, never below
+// infinity's (0), and the near mover's.
+bool behind_edge(const ReldispParams &params, const ReldispRegion &l,
+                 const ReldispRegion &r, int near_side) {
+  const double near =
+      (near_side == 0 ? l.x0 - r.x0 : l.x1 - r.x1) + params.disparity_offset;
+  const double other =
+      (near_side == 0 ? l.x1 - r.x1 : l.x0 - r.x0) + params.disparity_offset;
+  return other >= 0.0 && other < near;
 }
 
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
+// edge_only receives the side (0: the left-most, 1: the right-most) whose
+// extremity pair alone the match stands on, or -1 for both.
 double pair_gain(const ReldispParams &params, double max_disparity,
                  const ReldispRegion &l, const ReldispRegion &r,
-                 const StereoViews *views, double skew) {
+                 const StereoViews *views, double skew, int &edge_only) {
+  edge_only = -1;
   const double ry0 = r.y0 + params.vertical_offset;
   const double ry1 = r.y1 + params.vertical_offset;
   const double lh = l.y1 - l.y0, rh = r.y1 - r.y0;
@@ -223,9 +241,17 @@ double pair_gain(const ReldispParams &params, double max_disparity,
       // Unless the pictures show each side's edge at its own pair: two
       // movers side by side at two depths (a walker and the part of one
       // behind it that it does not hide), which find_objects cuts apart
-      // where the strips show both depths.  A match that is two movers is
-      // worth less than one that is one.
-      if (!views || !both_edges_confirmed(params, l, r, *views)) return 0.0;
+      // where the strips show both depths.  Or one side's: a near walker's
+      // edge, where on the other side one view shows a mover behind it
+      // that the other view shows less of (its pair there is neither
+      // mover's).  A match that is two movers is worth less than one that
+      // is one.
+      const int confirmed = views ? edges_confirmed(params, l, r, *views) : 0;
+      if (confirmed == 0) return 0.0;
+      if (confirmed != 3) {
+        edge_only = confirmed == 1 ? 0 : 1;
+        if (!behind_edge(params, l, r, edge_only)) return 0.0;
+      }
       return kSideBySideQuality * (1.0 - 0.5 * std::min(cost, 1.5));
     }
     cost += difference / allowed;
@@ -311,7 +337,8 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
         std::min(a.left.y1, b.left.y1) - std::max(a.left.y0, b.left.y0);
     const double gap = b.left.x0 - a.left.x1;
     const bool same_depth =
-        measured && sides_agree(a) && sides_agree(b) &&
+        measured && a.edge_only < 0 && b.edge_only < 0 && sides_agree(a) &&
+        sides_agree(b) &&
         std::fabs(da - db) <=
             std::max(kSameDepthPixels, kSameDepthFraction * std::max(da, db));
     // Beside each other: within the larger's width, or within a gap that
@@ -402,6 +429,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
   };
   std::vector<Step> step(best.size(), {0, 0});
   std::vector<double> step_quality(best.size(), 0.0);
+  std::vector<int> step_edge(best.size(), -1);
   // Each single region's quality against each single one of the other
   // camera: the candidates a match is held against.
   std::vector<double> single(static_cast<size_t>(n_left) * n_right, 0.0);
@@ -424,10 +452,12 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
           const ReldispRegion l = union_of(left, i - a, a);
           const ReldispRegion r = union_of(right, j - b, b);
           const double d = pair_disparity(l, r);
+          int edge_only = -1;
           const double quality =
               pieces_close(params, left, i - a, a, d) &&
                       pieces_close(params, right, j - b, b, d)
-                  ? pair_gain(params, max_disparity, l, r, views, skew)
+                  ? pair_gain(params, max_disparity, l, r, views, skew,
+                              edge_only)
                   : 0.0;
           if (a == 1 && b == 1)
             single[static_cast<size_t>(i - 1) * n_right + j - 1] = quality;
@@ -442,6 +472,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
             here = total;
             how = {a, b};
             step_quality[static_cast<size_t>(i) * stride + j] = quality;
+            step_edge[static_cast<size_t>(i) * stride + j] = edge_only;
           }
         }
     }
@@ -457,6 +488,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
       m.left = union_of(left, m.left_first, m.left_count);
       m.right = union_of(right, m.right_first, m.right_count);
       m.quality = step_quality[static_cast<size_t>(i) * stride + j];
+      m.edge_only = step_edge[static_cast<size_t>(i) * stride + j];
       matches.push_back(m);
     }
     i -= how.a > 0 ? how.a : 0;
@@ -523,14 +555,15 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   int placed_elsewhere[2] = {0, 0};
   bool placed_inside[2] = {false, false};
   double evidence[2] = {kUnknownEvidence, kUnknownEvidence};
-  // Whether the pictures, with texture to tell, fit nowhere near the pair.
-  bool unlike[2] = {false, false};
+  // Whether the pictures, with texture to tell, fit less well than one
+  // edge seen twice does.
+  bool weak[2] = {false, false};
   for (int k = 0; k < 2 && views; k++) {
     if (!*valid[k]) continue;
     const Agreement a =
         extremity_agreement(*views, k, left_x[k], right_x[k], l.y0, l.y1, dy);
     if (!std::isfinite(a.correlation)) continue;
-    unlike[k] = a.correlation < kRefutingAgreement;
+    weak[k] = a.correlation < kConfirmedEdgeAgreement;
     agrees[k] = fits_at_pair(a, kMinimumExtremityAgreement);
     refuted[k] = !agrees[k];
     if (pictures_refute) (*pictures_refute)[k] = refuted[k];
@@ -585,11 +618,12 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // A mover narrower than the band (the far figure's arm tip, 8-10 px)
     // has no edges of its own to tell its partner by, only its shape,
     // which any speck on its rows nearly shares: where the pictures at
-    // both ends fit nowhere, the two pairs agree by chance (at noise 2
-    // such tips read 2.2-8.5 px for 5.5, frames 23, 297 and 301).
+    // neither end fit as one edge seen twice does, the two pairs agree by
+    // chance (at noise 2 such tips read 2.2-8.5 px for 5.5, frames 23 and
+    // 297, where the pictures fit nowhere, and 301, where they fit at 0.54
+    // and 0.57 for 8.5 and 8.9).
     const bool narrow = std::min(l.x1 - l.x0, r.x1 - r.x0) < kExtremityBand;
-    const bool refused =
-        misplaced_together || (narrow && unlike[0] && unlike[1]);
+    const bool refused = misplaced_together || (narrow && weak[0] && weak[1]);
     if (refused) o.leftmost_valid = o.rightmost_valid = 0;
     // One the pictures place elsewhere, at a peak inside the search and
     // not at its end, where they confirm the other, agrees with it by

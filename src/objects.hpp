@@ -51,6 +51,10 @@ struct RegionMatch {
   int right_first, right_count;
   ReldispRegion left, right;
   double quality;  // 0..1: rows, widths and pictures agree
+  // The side (0: the left-most, 1: the right-most) whose extremity pair
+  // alone the pictures bear out, where the regions' widths differ by more
+  // than one mover's would; -1 for a match on both.
+  int edge_only = -1;
 };
 
 // The objects among the regions (each camera's sorted left to right), in the

@@ -18,7 +18,7 @@ core_suites = {
     'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
     'side-by-side-divided', 'side-by-side-at-two-depths',
-    'one-pair-trimmed-to-its-depth',
+    'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',
     'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
     'sliver-not-paired', 'depth-jump-refused',
   ]],

@@ -656,7 +656,8 @@ void test_side_by_side_divided() {
 // explains.  The pictures at both extremities show each edge at its own
 // pair, so the regions are one another's partners, cut into two objects.
 // Where the right view shows another thing in B's place (another
-// texture), its left edge is not B's seen twice, and nothing is paired.
+// texture), its left edge is not B's seen twice: B is not measured, and A
+// is, on its right edge alone.
 void test_side_by_side_at_two_depths() {
   auto analyse = [](uint32_t b_right_texture) {
     const Fill b_left{80, 170, 40, 160, 120, 1},
@@ -690,7 +691,11 @@ void test_side_by_side_at_two_depths() {
     g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x1 : o.left.x0,
                                    k == 0 ? 230.0 : 80.0, 1.0);
   }
-  g_assert_cmpuint(valid_objects(analyse(3)).size(), ==, 0);
+  const ReldispResult other = analyse(3);
+  const std::vector<const ReldispObject *> near_only = valid_objects(other);
+  g_assert_cmpuint(near_only.size(), ==, 1);
+  g_assert_true(near_only[0]->rightmost_valid && !near_only[0]->leftmost_valid);
+  g_assert_cmpfloat_with_epsilon(near_only[0]->raw_disparity, 30.0, 0.5);
 }
 
 // The side-by-side movers again, the near one running out of the left
@@ -720,6 +725,43 @@ void test_one_pair_trimmed_to_its_depth() {
   g_assert_cmpfloat(o.left.x1, >=, 154.0);
   g_assert_cmpfloat_with_epsilon(o.right.x1, o.left.x1 - 10.0, 0.5);
   g_assert_false(o.left.right_at_border);
+}
+
+// A near mover A (disparity 30) in front of a far one B (10) that shows
+// left of it in the left view only: the right camera, 8 cm further right,
+// sees A hide all of B.  The left view's region is 12 px wider than the
+// right view's, more than one mover's depth explains, and its left-most
+// pair (B's edge in the left view, A's in the right one: 18 px) is
+// neither mover's.  The pictures bear out the right-most pair alone: the
+// regions are one another's partners on that side, the object is A at 30
+// with that one pair, its box trimmed to A's columns.  Where the right
+// view shows another thing in A's place (another texture), nothing bears
+// the match out and nothing is paired.
+void test_near_edge_alone_paired() {
+  auto analyse = [](uint32_t a_right_texture) {
+    const Fill b_left{118, 160, 40, 160, 120, 1},
+        a_left{130, 220, 40, 160, 170, 2};
+    const Fill b_right{108, 150, 40, 160, 120, 1},
+        a_right{100, 190, 40, 160, 170, a_right_texture};
+    return analyse_fills({b_left, a_left}, {b_right, a_right});
+  };
+  const ReldispResult r = analyse(2);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    const ReldispObject &o = r.objects[k];
+    g_test_message("object [%.1f, %.1f) pairs %.2f (%d) %.2f (%d)", o.left.x0,
+                   o.left.x1, o.leftmost_disparity, o.leftmost_valid,
+                   o.rightmost_disparity, o.rightmost_valid);
+  }
+  const std::vector<const ReldispObject *> found = valid_objects(r);
+  g_assert_cmpuint(found.size(), ==, 1);
+  const ReldispObject &o = *found[0];
+  g_assert_true(o.rightmost_valid && !o.leftmost_valid);
+  g_assert_cmpfloat_with_epsilon(o.raw_disparity, 30.0, 0.5);
+  g_assert_cmpfloat_with_epsilon(o.left.x1, 220.0, 1.0);
+  g_assert_cmpfloat(o.left.x0, >=, 130.0 - 8.0);
+  g_assert_cmpuint(valid_objects(analyse(3)).size(), ==, 0);
 }
 
 // A textured bar at disparity 10 brightens over its middle in the next
@@ -904,6 +946,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
   g_test_add_func("/objects/side-by-side-at-two-depths",
                   test_side_by_side_at_two_depths);
+  g_test_add_func("/objects/near-edge-alone-paired",
+                  test_near_edge_alone_paired);
   g_test_add_func("/objects/one-pair-trimmed-to-its-depth",
                   test_one_pair_trimmed_to_its_depth);
   g_test_add_func("/objects/misplaced-together-refused",
