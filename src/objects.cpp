@@ -172,22 +172,6 @@ bool fits_at_pair(const Agreement &a, double least) {
   return a.correlation >= least && std::abs(a.shift) <= kExtremityShiftSlack;
 }
 
-// Which extremity pairs of l and r (clear of the borders) the pictures
-// show as one edge seen twice, each at its own pair's disparity: bit 0 the
-// left-most, bit 1 the right-most.
-int edges_confirmed(const ReldispParams &params, const ReldispRegion &l,
-                    const ReldispRegion &r, const StereoViews &views) {
-  const double left_x[2] = {l.x0, l.x1}, right_x[2] = {r.x0, r.x1};
-  int confirmed = 0;
-  for (int side = 0; side < 2; side++) {
-    const Agreement a =
-        extremity_agreement(views, side, left_x[side], right_x[side], l.y0,
-                            l.y1, params.vertical_offset);
-    if (fits_at_pair(a, kConfirmedEdgeAgreement)) confirmed |= 1 << side;
-  }
-  return confirmed;
-}
-
 // Whether the pair on the side other than near_side (0: the left-most, 1:
 // the right-most) can be where one view shows a mover behind the near
 // one's edge that the other view shows less of.  The far mover's edge
@@ -201,6 +185,31 @@ bool behind_edge(const ReldispParams &params, const ReldispRegion &l,
   const double other =
       (near_side == 0 ? l.x1 - r.x1 : l.x0 - r.x0) + params.disparity_offset;
   return other >= 0.0 && other < near;
+}
+
+// The extremity pairs of l and r (clear of the borders) that the pictures
+// show as one edge seen twice, each at its own pair's disparity, where
+// the regions' widths differ by more than one mover's: kBothEdges, the
+// side (0: the left-most, 1: the right-most) of a near mover's edge alone
+// (behind_edge), or kNoEdge.  The right-most is not compared where the
+// left-most does not fit and it could not stand alone.
+constexpr int kBothEdges = -1;
+constexpr int kNoEdge = -2;
+int confirmed_edges(const ReldispParams &params, const ReldispRegion &l,
+                    const ReldispRegion &r, const StereoViews &views) {
+  const double left_x[2] = {l.x0, l.x1}, right_x[2] = {r.x0, r.x1};
+  auto fits = [&](int side) {
+    return fits_at_pair(
+        extremity_agreement(views, side, left_x[side], right_x[side], l.y0,
+                            l.y1, params.vertical_offset),
+        kConfirmedEdgeAgreement);
+  };
+  const bool left_fits = fits(0);
+  if (!left_fits && !behind_edge(params, l, r, 1)) return kNoEdge;
+  const bool right_fits = fits(1);
+  if (left_fits && right_fits) return kBothEdges;
+  if (left_fits) return behind_edge(params, l, r, 0) ? 0 : kNoEdge;
+  return right_fits ? 1 : kNoEdge;
 }
 
 // The quality of a match, in (0, 1], or 0 when the two cannot be one object.
@@ -246,12 +255,9 @@ double pair_gain(const ReldispParams &params, double max_disparity,
       // that the other view shows less of (its pair there is neither
       // mover's).  A match that is two movers is worth less than one that
       // is one.
-      const int confirmed = views ? edges_confirmed(params, l, r, *views) : 0;
-      if (confirmed == 0) return 0.0;
-      if (confirmed != 3) {
-        edge_only = confirmed == 1 ? 0 : 1;
-        if (!behind_edge(params, l, r, edge_only)) return 0.0;
-      }
+      const int edges = views ? confirmed_edges(params, l, r, *views) : kNoEdge;
+      if (edges == kNoEdge) return 0.0;
+      if (edges != kBothEdges) edge_only = edges;
       return kSideBySideQuality * (1.0 - 0.5 * std::min(cost, 1.5));
     }
     cost += difference / allowed;
