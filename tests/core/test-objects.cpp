@@ -607,6 +607,22 @@ void test_ambiguous_partner_refused() {
   assert_paired({150, 158, 40, 160, 200}, {140, 148, 40, 160, 200}, 10.0);
 }
 
+// Each view made one region of its fills.
+void assert_one_region_per_view(const ReldispResult &r) {
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+}
+
+// Every object of r, with its box and pairs, in the test's log.
+void log_objects(const ReldispResult &r) {
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    const ReldispObject &o = r.objects[k];
+    g_test_message("object [%.1f, %.1f) pairs %.2f (%d) %.2f (%d)", o.left.x0,
+                   o.left.x1, o.leftmost_disparity, o.leftmost_valid,
+                   o.rightmost_disparity, o.rightmost_valid);
+  }
+}
+
 // The valid objects of r, in its order (nearest first).
 std::vector<const ReldispObject *> valid_objects(const ReldispResult &r) {
   std::vector<const ReldispObject *> found;
@@ -626,8 +642,7 @@ void test_side_by_side_divided() {
   const Fill b_right{70, 160, 40, 160, 120, 1},
       a_right{155, 185, 40, 160, 150, 2};
   const ReldispResult r = analyse_fills({b_left, a_left}, {b_right, a_right});
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  assert_one_region_per_view(r);
   std::vector<const ReldispObject *> found = valid_objects(r);
   g_assert_cmpuint(found.size(), ==, 2);
   std::sort(found.begin(), found.end(),
@@ -667,14 +682,8 @@ void test_side_by_side_at_two_depths() {
     return analyse_fills({b_left, a_left}, {b_right, a_right});
   };
   const ReldispResult r = analyse(1);
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
-  for (uint32_t k = 0; k < r.n_objects; k++) {
-    const ReldispObject &o = r.objects[k];
-    g_test_message("object [%.1f, %.1f) pairs %.2f (%d) %.2f (%d)", o.left.x0,
-                   o.left.x1, o.leftmost_disparity, o.leftmost_valid,
-                   o.rightmost_disparity, o.rightmost_valid);
-  }
+  assert_one_region_per_view(r);
+  log_objects(r);
   const std::vector<const ReldispObject *> found = valid_objects(r);
   g_assert_cmpuint(found.size(), ==, 2);
   // Nearest first.
@@ -709,8 +718,7 @@ void test_one_pair_trimmed_to_its_depth() {
   const Fill b_right{70, 160, 40, 160, 120, 1},
       a_right{155, 305, 40, 160, 150, 2};
   const ReldispResult r = analyse_fills({b_left, a_left}, {b_right, a_right});
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  assert_one_region_per_view(r);
   g_assert_true(r.regions[RELDISP_CAMERA_LEFT][0].right_at_border);
   g_assert_cmpuint(r.n_objects, ==, 1);
   const ReldispObject &o = r.objects[0];
@@ -746,14 +754,8 @@ void test_near_edge_alone_paired() {
     return analyse_fills({b_left, a_left}, {b_right, a_right});
   };
   const ReldispResult r = analyse(2);
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
-  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
-  for (uint32_t k = 0; k < r.n_objects; k++) {
-    const ReldispObject &o = r.objects[k];
-    g_test_message("object [%.1f, %.1f) pairs %.2f (%d) %.2f (%d)", o.left.x0,
-                   o.left.x1, o.leftmost_disparity, o.leftmost_valid,
-                   o.rightmost_disparity, o.rightmost_valid);
-  }
+  assert_one_region_per_view(r);
+  log_objects(r);
   const std::vector<const ReldispObject *> found = valid_objects(r);
   g_assert_cmpuint(found.size(), ==, 1);
   const ReldispObject &o = *found[0];
@@ -784,8 +786,7 @@ void test_misplaced_together_refused() {
         .back();
   };
   const ReldispResult misplaced = brightened(3);
-  g_assert_cmpuint(misplaced.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
-  g_assert_cmpuint(misplaced.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  assert_one_region_per_view(misplaced);
   for (uint32_t k = 0; k < misplaced.n_objects; k++) {
     const ReldispObject &o = misplaced.objects[k];
     g_test_message("misplaced: pairs %.2f (valid %d) and %.2f (valid %d)",
@@ -863,8 +864,7 @@ void test_agreeing_pair_placed_further_dropped() {
 void test_sliver_not_paired() {
   const ReldispResult slivers =
       analyse_fills({{150, 152, 40, 160, 200}}, {{120, 122, 40, 160, 200}});
-  g_assert_cmpuint(slivers.n_regions[RELDISP_CAMERA_LEFT], ==, 1);
-  g_assert_cmpuint(slivers.n_regions[RELDISP_CAMERA_RIGHT], ==, 1);
+  assert_one_region_per_view(slivers);
   assert_left_unpaired(slivers);
   assert_paired({150, 158, 40, 160, 200}, {120, 128, 40, 160, 200}, 30.0);
 }
