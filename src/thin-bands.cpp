@@ -21,8 +21,10 @@ constexpr int kRowGap = 3;
 constexpr int kChainGap = 12;
 constexpr int kChainRows = 2;
 constexpr int kShortestPiece = 3;
-// How far past a piece's end a mover that takes its rows over may begin.
-constexpr int kEndReach = 2;
+// How far past a piece's end a mover that takes its rows over may begin:
+// as far as a gap the band may hardly move across, since beside a head it
+// passes a tape often lies flat for a stretch.
+constexpr int kEndReach = kChainGap;
 // A chain is a band when it spans kBandSpan of the picture's width and
 // kBandLeast blocks (256 px) at least, since the edge of a hand close to a
 // small camera spans as much of its picture; when its own pieces cover
@@ -190,14 +192,106 @@ int ThinBands::chain_root(int i) {
   return i;
 }
 
-void ThinBands::chain_pieces() {
-  // A piece of a band runs along rows; an outline's slope, a blob of thin
-  // pieces or a speck does not.
+// A piece of a band runs along rows; an outline's slope, a blob of thin
+// pieces or a speck does not.
+bool ThinBands::flat(const Piece &p) const {
   const int flattest = kBandRipple * thickest_band(blocks_x_);
-  auto flat = [flattest](const Piece &p) {
-    return p.x1 - p.x0 >= kShortestPiece &&
-           p.y1 - p.y0 <= std::min(flattest, p.x1 - p.x0);
+  return p.x1 - p.x0 >= kShortestPiece &&
+         p.y1 - p.y0 <= std::min(flattest, p.x1 - p.x0);
+}
+
+void ThinBands::split_tall_pieces() {
+  const int bx = blocks_x_;
+  const int thickest = thickest_band(bx);
+  // Per column of each tall piece: the rows its blocks reach.
+  struct Reach {
+    int top = 1 << 30, bottom = -1;
   };
+  const int n = static_cast<int>(pieces_.size());
+  std::vector<int> first_column(n, -1);
+  int columns = 0;
+  for (int i = 0; i < n; i++) {
+    const Piece &p = pieces_[i];
+    if (flat(p) || p.x1 - p.x0 < kShortestPiece) continue;
+    first_column[i] = columns;
+    columns += p.x1 - p.x0;
+  }
+  if (!columns) return;
+  std::vector<Reach> reach(columns);
+  for (const int block : thin_list_) {
+    const int i = piece_of_[block];
+    if (first_column[i] < 0) continue;
+    Reach &r = reach[first_column[i] + block % bx - pieces_[i].x0];
+    r.top = std::min(r.top, block / bx);
+    r.bottom = std::max(r.bottom, block / bx);
+  }
+  // Stretches of columns that stay within a band's thickness together;
+  // the tall piece's blocks in them become a piece of their own.
+  std::vector<int> split_of(columns, -1);
+  bool any = false;
+  for (int i = 0; i < n; i++) {
+    if (first_column[i] < 0) continue;
+    const Piece &p = pieces_[i];
+    const Reach *r = reach.data() + first_column[i];
+    int x = 0;
+    const int width = p.x1 - p.x0;
+    while (x < width) {
+      if (r[x].bottom < 0 || r[x].bottom - r[x].top >= thickest) {
+        x++;
+        continue;
+      }
+      int top = r[x].top, bottom = r[x].bottom, end = x + 1, last = x;
+      for (int k = x + 1; k < width && k - last <= kRowGap; k++) {
+        if (r[k].bottom < 0) continue;
+        const int t = std::min(top, r[k].top),
+                  b = std::max(bottom, r[k].bottom);
+        if (b - t >= thickest) break;
+        top = t;
+        bottom = b;
+        last = k;
+        end = k + 1;
+      }
+      if (end - x >= kShortestPiece) {
+        const int id = static_cast<int>(pieces_.size());
+        pieces_.push_back({p.x0 + x, top, p.x0 + end, bottom + 1, 0, id});
+        for (int k = x; k < end; k++) split_of[first_column[i] + k] = id;
+        any = true;
+      }
+      x = end;
+    }
+  }
+  if (!any) return;
+  // Each block to its stretch's piece, or back to what is left of its
+  // tall piece, whose box shrinks to that.
+  std::vector<int> column0(n);
+  for (int i = 0; i < n; i++) {
+    column0[i] = pieces_[i].x0;
+    if (first_column[i] >= 0) {
+      pieces_[i].x0 = pieces_[i].y0 = 1 << 30;
+      pieces_[i].x1 = pieces_[i].y1 = -1;
+      pieces_[i].blocks = 0;
+    }
+  }
+  for (const int block : thin_list_) {
+    int &i = piece_of_[block];
+    if (i >= n || first_column[i] < 0) continue;
+    const int x = block % bx, y = block / bx;
+    const int split = split_of[first_column[i] + x - column0[i]];
+    if (split >= 0) i = split;
+    Piece &p = pieces_[i];
+    p.x0 = std::min(p.x0, x);
+    p.x1 = std::max(p.x1, x + 1);
+    p.y0 = std::min(p.y0, y);
+    p.y1 = std::max(p.y1, y + 1);
+    p.blocks++;
+  }
+  // A tall piece all cut up keeps no columns.
+  for (int i = 0; i < n; i++)
+    if (first_column[i] >= 0 && pieces_[i].blocks == 0)
+      pieces_[i].x0 = pieces_[i].x1 = pieces_[i].y0 = pieces_[i].y1 = 0;
+}
+
+void ThinBands::chain_pieces() {
   const int n = static_cast<int>(pieces_.size());
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) {
@@ -362,6 +456,7 @@ bool ThinBands::find(const uint64_t *moving, int blocks_x, int blocks_y,
   band_bits_.assign(static_cast<size_t>(blocks_y) * words, 0);
   if (!mark_thin_columns()) return false;
   collect_pieces();
+  split_tall_pieces();
   chain_pieces();
 
   struct Chain {

@@ -40,6 +40,12 @@ class ThinBands {
   bool mark_thin_columns();
   double least_span() const;  // blocks
   void collect_pieces();
+  // Whether a piece runs along rows as a band's does.
+  bool flat(const Piece &p) const;
+  // Cuts out of each piece too tall to be a band's the stretches of its
+  // columns that are as thin as a band together (a tape where it touches
+  // the outline of a head it passes), as pieces of their own.
+  void split_tall_pieces();
   void chain_pieces();
   // Whether any block of [x0, x1) x [y0, y1) moves.
   bool moves_in(int x0, int x1, int y0, int y1) const;
