@@ -633,7 +633,8 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
         *frames[0],
         *frames[1],
         {a->cameras[0].last_pair(), a->cameras[1].last_pair()},
-        noise[0].block_threshold};
+        noise[0].block_threshold,
+        {a->cameras[0].last_bands(), a->cameras[1].last_bands()}};
     find_objects(a, width, timestamp, times, lens.distorts() ? nullptr : &views,
                  result);
   }

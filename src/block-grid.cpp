@@ -335,6 +335,17 @@ void BlockGrid::join_movers() {
   components_.resize(kept);
 }
 
+BandBlocks BlockGrid::band_blocks() const {
+  BandBlocks b;
+  if (!has_bands_) return b;
+  b.bits = bands_.bands().data();
+  b.words = block_words_;
+  b.blocks_x = blocks_x_;
+  b.blocks_y = blocks_y_;
+  b.block_size = kBlockSize;
+  return b;
+}
+
 void BlockGrid::add_band_component() {
   const int nw = block_words_;
   const int label = static_cast<int>(components_.size());

@@ -55,6 +55,8 @@ class BlockGrid {
   void find_components(int merge_blocks, bool single_region);
 
   const std::vector<BlockComponent> &components() const { return components_; }
+  // The band blocks of the last find_components(), kBlockSize px square.
+  BandBlocks band_blocks() const;
   int blocks_x() const { return blocks_x_; }
   int blocks_y() const { return blocks_y_; }
 

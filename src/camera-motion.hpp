@@ -90,6 +90,8 @@ class CameraMotion {
   // made of.  Valid until the analyzer's call returns (the reference is
   // the caller's previous frame, or the camera's own copy of it).
   const FramePair &last_pair() const { return last_pair_; }
+  // Where the last analyse() found bands, as long as last_pair().
+  BandBlocks last_bands() const { return grid_.band_blocks(); }
 
   // Asks for the rows the noise estimate of analyse(frame) reads, so that
   // they load while other work goes on.

@@ -139,13 +139,20 @@ namespace {
 // extremity: beside a swinging arm, the rows of the head and legs show
 // the background in the band, which is at another disparity and makes
 // the mover's own edge look unconfirmed.  Only the rows on which the band
-// moves are taken, unless too few do.
-int extremity_rows(const FramePair &f, int x0, int x1, int r0, int r1,
-                   double moving_level, int (&ys)[kGrid]) {
+// moves are taken, unless too few do, and of them none that a camera's
+// band crosses there (a tape): its stripes, at another disparity and of
+// more contrast than most movers, would outweigh the mover's edge.
+int extremity_rows(const StereoViews &views, int x0, int x1, int shift_x,
+                   int shift_y, int r0, int r1, int (&ys)[kGrid]) {
+  const FramePair &f = views.motion[0];
+  const double moving_level = views.moving_level;
   std::vector<int> moving;
   if (moving_level > 0.0) {
     const int least = static_cast<int>(std::ceil(moving_level * (x1 - x0)));
     for (int y = r0; y < r1; y++) {
+      if (views.bands[0].on_row(y, x0, x1) ||
+          views.bands[1].on_row(y - shift_y, x0 - shift_x, x1 - shift_x))
+        continue;
       const uint8_t *cur = f.cur_row(y), *ref = f.ref_row(y);
       int sum = 0;
       for (int x = x0; x < x1; x++) sum += std::abs(cur[x] - ref[x]);
@@ -190,7 +197,7 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
   if (nx < kExtremityMinimumColumns || r1 - r0 < kExtremityMinimumRows)
     return none;
   int ys[kGrid];
-  const int ny = extremity_rows(a, x0, x1, r0, r1, views.moving_level, ys);
+  const int ny = extremity_rows(views, x0, x1, shift_x, shift_y, r0, r1, ys);
   const double n = nx * ny;
   // The extremity is the current frame's where the mover reaches out
   // there, the reference's where it left from there: in that frame the

@@ -22,6 +22,9 @@ struct StereoViews {
   // extremity's band above which the mover is taken to reach the
   // extremity on that row; 0 takes every row of the box.
   double moving_level = 0.0;
+  // Each camera's bands in those frames: their rows are not a mover's
+  // edge.
+  BandBlocks bands[2] = {};
 };
 
 struct Agreement {
@@ -51,7 +54,8 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
 // pair's own disparity, the best within search px (kExtremitySearch, or
 // up to kWidestExtremitySearch to see where pictures best at its end fit).
 // Rows y0..y1 are the left camera's; of them, those on which the left
-// camera's band moves (StereoViews::moving_level) are compared.
+// camera's band moves (StereoViews::moving_level) and neither camera's
+// bands (StereoViews::bands) lie within the band are compared.
 constexpr int kExtremitySearch = 3;
 constexpr int kWidestExtremitySearch = 6;
 // The band's width, px (into the mover and out of it): a mover narrower

@@ -503,10 +503,14 @@ bool ThinBands::find(const uint64_t *moving, int blocks_x, int blocks_y,
       const double beyond = kBandPast * blocks_x;
       const bool crosses = c.x0 <= kBandBeyond * blocks_x &&
                            c.x1 >= (1.0 - kBandBeyond) * blocks_x;
+      const bool past_movers = c.x0 <= m.x0 - beyond || c.x1 >= m.x1 + beyond;
+      // Movers side by side that touch are one as wide as them all: a
+      // chain that crosses the picture and runs on past them is not their
+      // edge however much of the picture they fill.
       const bool passes = m.widest >= kBandMoverLeast * blocks_x &&
-                          c.x1 - c.x0 >= kBandOverMovers * m.widest;
-      proven[i] =
-          passes && (crosses || c.x0 <= m.x0 - beyond || c.x1 >= m.x1 + beyond);
+                          (c.x1 - c.x0 >= kBandOverMovers * m.widest ||
+                           (crosses && past_movers));
+      proven[i] = passes && (crosses || past_movers);
       // Where a proven band was a moment ago, one is again: it need not
       // show again how far it runs past the movers, which may hide much
       // of it.  Only proven bands are remembered, so that nothing holds

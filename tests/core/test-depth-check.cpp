@@ -6,6 +6,7 @@
 
 #include <glib.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -159,6 +160,59 @@ void test_extremity_band_rows_that_move() {
   g_assert_cmpfloat(few.correlation, ==, all.correlation);
 }
 
+// A tape crossing the mover's edge at another disparity, as contrasty as
+// such a tape is: its stripes outweigh the mover's own edge on the rows
+// the band compares, unless the rows a camera found a band on are left out.
+void test_extremity_band_rows_of_a_tape() {
+  constexpr double kConfirmed = 0.65;
+  constexpr int kTapeTop = 120, kTapeBottom = 140, kTapeDisparity = 4;
+  Views v;
+  draw(v, 150, 50, 20);
+  v.views.moving_level = 4.0;
+  // What the mover's edges show with no tape.
+  double alone[2];
+  for (int side = 0; side < 2; side++) {
+    const double left_x = side == 0 ? 150.0 : 200.0;
+    alone[side] = reldisp::extremity_agreement(v.views, side, left_x,
+                                               left_x - 20.0, 40.0, 160.0, 0.0)
+                      .correlation;
+  }
+  for (int y = kTapeTop; y < kTapeBottom; y++)
+    for (int x = 0; x + kTapeDisparity < kWidth; x++) {
+      const uint8_t stripe = (x / 3) % 2 ? 250 : 5;
+      v.left[static_cast<size_t>(y) * kWidth + x + kTapeDisparity] = stripe;
+      v.right[static_cast<size_t>(y) * kWidth + x] = stripe;
+    }
+  // Each camera's band: the blocks of the tape's rows, the width across.
+  constexpr int kBlock = 4;
+  constexpr int kBlocksX = kWidth / kBlock, kBlocksY = kHeight / kBlock;
+  constexpr int kWords = (kBlocksX + 63) / 64;
+  std::vector<uint64_t> bits(static_cast<size_t>(kBlocksY) * kWords, 0);
+  for (int by = kTapeTop / kBlock; by < kTapeBottom / kBlock; by++)
+    for (int bx = 0; bx < kBlocksX; bx++)
+      bits[static_cast<size_t>(by) * kWords + bx / 64] |= uint64_t{1}
+                                                          << (bx % 64);
+  for (int side = 0; side < 2; side++) {
+    const double left_x = side == 0 ? 150.0 : 200.0;
+    v.views.bands[0] = v.views.bands[1] = reldisp::BandBlocks{};
+    const reldisp::Agreement with_tape = reldisp::extremity_agreement(
+        v.views, side, left_x, left_x - 20.0, 40.0, 160.0, 0.0);
+    for (reldisp::BandBlocks &b : v.views.bands)
+      b = reldisp::BandBlocks{bits.data(), kWords, kBlocksX, kBlocksY, kBlock};
+    const reldisp::Agreement without_tape = reldisp::extremity_agreement(
+        v.views, side, left_x, left_x - 20.0, 40.0, 160.0, 0.0);
+    g_test_message(
+        "side %d: no tape %.3f, the tape's rows in %.3f, left "
+        "out %.3f",
+        side, alone[side], with_tape.correlation, without_tape.correlation);
+    g_assert_cmpfloat(with_tape.correlation, <, kConfirmed);
+    g_assert_cmpfloat(without_tape.correlation, >=, kConfirmed);
+    g_assert_cmpint(without_tape.shift, ==, 0);
+    g_assert_cmpfloat(std::fabs(without_tape.correlation - alone[side]), <,
+                      0.1);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -171,5 +225,7 @@ int main(int argc, char **argv) {
                   test_no_evidence_refutes_nothing);
   g_test_add_func("/depth-check/extremity-band-rows-that-move",
                   test_extremity_band_rows_that_move);
+  g_test_add_func("/depth-check/extremity-band-rows-of-a-tape",
+                  test_extremity_band_rows_of_a_tape);
   return g_test_run();
 }
