@@ -364,10 +364,17 @@ std::vector<int> ObjectTracker::associate(
     track_of[c.object] = static_cast<int>(c.track);
   }
   // An object that jumped off the settled track it took, or that no other
-  // object took, is refused.
+  // object took, is refused, unless it took another track of its own
+  // depth as long-lived: a near mover passing in front of a far one that
+  // it hides is still the near one.  In the paper's mode the one object
+  // is the whole picture's motion, whose tracks are no movers'.
   for (uint32_t k = 0; k < n_objects; k++) {
     const int from = jumped_from[k];
     if (from < 0 || (track_of[k] != from && track_taken[from])) continue;
+    const int own = track_of[k];
+    if (params.separate_objects && own >= 0 && own != from &&
+        tracks_[own].age >= kSettledTrackAge)
+      continue;
     ReldispObject &o = objects[k];
     o.valid = o.leftmost_valid = o.rightmost_valid = 0;
     measure_pairs(params, width, o);

@@ -109,7 +109,8 @@ class ObjectTracker {
   void predict(double dt);
   // Each object's track (an index in tracks_; new tracks are added for
   // objects no track takes).  An object that jumped in depth off a settled
-  // track is refused for this frame.
+  // track, and took no long-lived track of its own depth, is refused for
+  // this frame.
   std::vector<int> associate(const ReldispParams &params, int width,
                              const FrameTiming &ft, ReldispObject *objects,
                              const bool *doubtful,

@@ -21,6 +21,9 @@ namespace {
 constexpr double kPlayedSeconds = 10.0;
 
 // Some seconds of a scenario, tallied, the tally printed.
+// The crowd's figures (test_truth).
+constexpr int kCrowdFigures = 6;
+
 pair_check::Tally play_reported(ReldispScenario s,
                                 double seconds = kPlayedSeconds,
                                 double noise = pair_check::kPlayedNoise,
@@ -85,6 +88,28 @@ void test_crowd_pairs_within_a_pixel() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
   g_assert_cmpint(tally.pairs, >, 1000);
   g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
+}
+
+// Each figure wholly in view and unoccluded in 80 % of its frames is the
+// issue's target, not met yet (docs/limitations.md); this holds what is
+// met so far over 20 s at noise 1, 735 of the 1,268 figure-frames and the
+// nearest figure in 69 of its 169: a tape at a figure's head that stays a
+// band, the rows it crosses left out at an extremity, and a near figure
+// that passes in front of a far one keeping its own depth brought them
+// from 615 and 19.
+void test_crowd_figures_measured() {
+  const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
+  int measured = 0, visible = 0;
+  for (int k = 0; k < kCrowdFigures; k++) {
+    g_test_message("figure %d: measured in %d of %d frames", k + 1,
+                   tally.measured[k], tally.visible[k]);
+    g_assert_cmpint(tally.visible[k], >, 100);
+    measured += tally.measured[k];
+    visible += tally.visible[k];
+  }
+  g_assert_cmpint(100 * measured, >=, 55 * visible);
+  // The nearest figure, which hides the others most.
+  g_assert_cmpint(100 * tally.measured[0], >=, 35 * tally.visible[0]);
 }
 
 // At the test source's default noise (2): the far figure's arm tip,
@@ -169,7 +194,7 @@ void test_crowd_truth() {
     ReldispSceneTruth t;
     g_assert_cmpint(reldisp_scene_truth(scene, i / 30.0, 640, 480, &t), ==,
                     RELDISP_OK);
-    g_assert_cmpint(t.n_figures, ==, 6);
+    g_assert_cmpint(t.n_figures, ==, kCrowdFigures);
     // The tape at 3.5 m.
     g_assert_cmpfloat(std::fabs(t.band_disparity - focal * p.baseline / 3.5), <,
                       1e-6);
@@ -190,7 +215,7 @@ void test_crowd_truth() {
       hidden[k] += f.occluded;
       was_in[k] = f.within_both_views;
     }
-    g_assert_cmpuint(ids.size(), ==, 6);
+    g_assert_cmpuint(ids.size(), ==, kCrowdFigures);
   }
   reldisp_scene_free(scene);
   g_test_message("depths %.2f to %.2f m; %d entries into both views", nearest,
@@ -298,6 +323,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/crowd/pairs-within-a-pixel",
                   test_crowd_pairs_within_a_pixel);
   g_test_add_func("/crowd/pairs-at-noise-2", test_crowd_pairs_at_noise_2);
+  g_test_add_func("/crowd/figures-measured", test_crowd_figures_measured);
   g_test_add_func("/crowd/sparse-mover-paired", test_sparse_mover_paired);
   g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
   g_test_add_func("/crowd/crowd-far-alternative", test_crowd_far_alternative);
