@@ -231,7 +231,8 @@ void ThinBands::split_tall_pieces() {
   bool any = false;
   for (int i = 0; i < n; i++) {
     if (first_column[i] < 0) continue;
-    const Piece &p = pieces_[i];
+    // A copy: the new pieces go on the same vector.
+    const Piece p = pieces_[i];
     const Reach *r = reach.data() + first_column[i];
     int x = 0;
     const int width = p.x1 - p.x0;
@@ -299,13 +300,19 @@ void ThinBands::chain_pieces() {
       if (i == j || b.x0 < a.x1 || !flat(a) || !flat(b)) continue;
       if (a.y0 - kChainRows >= b.y1 || b.y0 - kChainRows >= a.y1) continue;
       // Across a short gap (where the band hardly moves), or across movers
-      // it passes: where each piece ends its rows move on (a mover's
-      // outline takes them over).
+      // it passes: where the two share rows and each piece's rows move on
+      // past its end (a mover's outline takes them over).  A piece that
+      // only comes within kChainRows of the other's rows there is an
+      // outline's arc beside the band, not more of it: the top of a head
+      // that a tape touches, whose blocks set apart would cut the head off
+      // its mover.
       const int gap = b.x0 - a.x1;
       const int rows0 = std::min(a.y0, b.y0) - 1;
       const int rows1 = std::max(a.y1, b.y1) + 1;
-      if (gap > kChainGap && !(moves_in(a.x1, a.x1 + kEndReach, rows0, rows1) &&
-                               moves_in(b.x0 - kEndReach, b.x0, rows0, rows1)))
+      const bool share_rows = std::min(a.y1, b.y1) > std::max(a.y0, b.y0);
+      if (gap > kChainGap &&
+          !(share_rows && moves_in(a.x1, a.x1 + kEndReach, rows0, rows1) &&
+            moves_in(b.x0 - kEndReach, b.x0, rows0, rows1)))
         continue;
       const int ra = chain_root(i), rb = chain_root(j);
       if (ra != rb) pieces_[std::max(ra, rb)].chain = std::min(ra, rb);

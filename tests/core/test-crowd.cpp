@@ -92,11 +92,11 @@ void test_crowd_pairs_within_a_pixel() {
 
 // Each figure wholly in view and unoccluded in 80 % of its frames is the
 // issue's target, not met yet (docs/limitations.md); this holds what is
-// met so far over 20 s at noise 1, 735 of the 1,268 figure-frames and the
-// nearest figure in 69 of its 169: a tape at a figure's head that stays a
-// band, the rows it crosses left out at an extremity, and a near figure
-// that passes in front of a far one keeping its own depth brought them
-// from 615 and 19.
+// met so far over 20 s at noise 1, 746 of the 1,268 figure-frames and the
+// nearest figure in 72 of its 169: a tape at a figure's head that stays a
+// band (and the head's top no part of it), the rows it crosses left out
+// at an extremity, and a near figure that passes in front of a far one
+// keeping its own depth brought them from 615 and 19.
 void test_crowd_figures_measured() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
   int measured = 0, visible = 0;
