@@ -9,6 +9,7 @@ reldisp_core_sources = files(
   'motion-profile.cpp',
   'noise-estimate.cpp',
   'objects.cpp',
+  'object-finding.cpp',
   'object-tracker.cpp',
   'time-offset.cpp',
   'lens.cpp',

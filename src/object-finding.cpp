@@ -1,0 +1,346 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+//
+// One frame's objects from the two cameras' regions: matched, their
+// extremity pairs confirmed by the pictures and checked for depth, cut
+// where one region is two movers, followed by the tracker, nearest valid
+// first.
+
+#include "object-finding.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "camera-motion.hpp"
+#include "objects.hpp"
+
+namespace reldisp {
+
+namespace {
+
+// Cameras closer in time than this (s) saw one instant.
+constexpr double kTogetherSkew = 1e-3;
+
+// An object with less evidence than this (match quality times how well the
+// pictures bear its pairs out, 0..1) has its pairs checked against the
+// depth of the pictures inward of them.
+constexpr double kDoubtfulEvidence = 0.5;
+
+// The object of one region per camera (or of each camera's whole motion):
+// its boxes, and the pairs that can be compared.
+void fill_object(const ReldispParams &p, int width,
+                 const ReldispCameraMotion &left,
+                 const ReldispCameraMotion &right, ReldispObject &object) {
+  std::memset(&object, 0, sizeof(object));
+  object.left = left;
+  object.right = right;
+
+  // The same object in both views (same rows), and a frame whose motion
+  // means something (no global brightness change).
+  // An edge at a border in either view is clipped there, so it says nothing
+  // about the rows; of the others one must agree (a faint top, a head moving
+  // barely above the threshold, may be found in one view only).
+  const double vo = p.vertical_offset;
+  const bool top_clipped = left.top_at_border || right.top_at_border;
+  const bool bottom_clipped = left.bottom_at_border || right.bottom_at_border;
+  const bool tops_agree = !top_clipped && std::fabs(left.y0 - right.y0 - vo) <=
+                                              p.vertical_tolerance;
+  const bool bottoms_agree =
+      !bottom_clipped &&
+      std::fabs(left.y1 - right.y1 - vo) <= p.vertical_tolerance;
+  const bool rows_agree =
+      tops_agree || bottoms_agree || (top_clipped && bottom_clipped);
+  const bool comparable =
+      rows_agree && !left.brightness_change && !right.brightness_change;
+
+  object.leftmost_disparity = left.x0 - right.x0;
+  object.rightmost_disparity = left.x1 - right.x1;
+  object.leftmost_valid =
+      comparable && !left.left_at_border && !right.left_at_border;
+  object.rightmost_valid =
+      comparable && !left.right_at_border && !right.right_at_border;
+
+  double offset_sum = 0.0;
+  int offsets = 0;
+  if (!left.top_at_border && !right.top_at_border) {
+    offset_sum += left.y0 - right.y0;
+    offsets++;
+  }
+  if (!left.bottom_at_border && !right.bottom_at_border) {
+    offset_sum += left.y1 - right.y1;
+    offsets++;
+  }
+  object.vertical_offset = offsets ? offset_sum / offsets : 0.0;
+
+  reldisp::measure_pairs(p, width, object);
+}
+
+// A region as the camera motion of one object: the region's box and borders
+// with the camera-wide threshold, noise and brightness.
+ReldispCameraMotion region_motion(const ReldispCameraMotion &camera,
+                                  const ReldispRegion &region) {
+  ReldispCameraMotion m = camera;
+  reldisp::set_motion_box(m, region);
+  return m;
+}
+
+void prepare_depth_check(ObjectFinding &f, const reldisp::StereoViews &views,
+                         int width, const ReldispResult *result) {
+  const ReldispParams &p = f.params;
+  const double thresholds[2] = {result->cameras[0].threshold,
+                                result->cameras[1].threshold};
+  const reldisp::DepthSearch search{
+      p.min_disparity - p.disparity_offset,
+      reldisp::largest_disparity(p, width) - p.disparity_offset,
+      p.vertical_offset};
+  f.depth_check.prepare(views, thresholds, search);
+}
+
+// A match the pictures bear out on one side only: the other side's pair
+// is no edge seen twice (one view shows a mover behind the near one that
+// the other view shows less of), and is not reported.
+void keep_edge_only(const ReldispParams &p, int width,
+                    const reldisp::RegionMatch &m, ReldispObject &o) {
+  if (m.edge_only < 0) return;
+  (m.edge_only == 0 ? o.rightmost_valid : o.leftmost_valid) = 0;
+  reldisp::measure_pairs(p, width, o);
+}
+
+// An extremity pair whose disparity the pictures inward of it, in either
+// view, do not have is two movers' edges, not one edge seen twice.
+// pictures_refute: whether the pictures at each extremity did not confirm
+// its pair (confirm_extremity_pairs).
+void refuse_contradicted_pairs(ObjectFinding &f, const reldisp::RegionMatch &m,
+                               int width, ReldispObject &o,
+                               const bool (&pictures_refute)[2]) {
+  const bool both = o.leftmost_valid && o.rightmost_valid;
+  int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
+  const double disparity[2] = {o.leftmost_disparity, o.rightmost_disparity};
+  bool refused = false;
+  for (int side = 0; side < 2; side++) {
+    if (!*valid[side]) continue;
+    if (f.depth_check.contradicts(RELDISP_CAMERA_LEFT, side, m.left,
+                                  disparity[side]) ||
+        f.depth_check.contradicts(RELDISP_CAMERA_RIGHT, side, m.right,
+                                  disparity[side])) {
+      *valid[side] = 0;
+      refused = true;
+    }
+  }
+  // Two pairs that agreed stood by each other: with one refused, the
+  // other stands on its own pictures (the crowd at noise 2, frame 40: a
+  // region over the tape and two figures read 15.0 px at both ends, where
+  // nothing is, the pictures at both ends fitting nowhere).
+  if (refused && both)
+    for (int side = 0; side < 2; side++)
+      if (*valid[side] && pictures_refute[side]) *valid[side] = 0;
+  if (refused) reldisp::measure_pairs(f.params, width, o);
+}
+
+// Whether both of an object's pairs stand, too far apart for one mover.
+bool pairs_part(const ReldispObject &o) {
+  return o.leftmost_valid && o.rightmost_valid &&
+         reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity);
+}
+
+// An object whose two pairs both stand, too far apart for one mover, is
+// two movers side by side in one region (a near walker and the part of a
+// far one it does not hide): where the strips show each pair's depth on
+// its side, it is cut in two, each with its own pair, instead of
+// reporting their mean, a depth where nothing is.  o keeps the left one,
+// right_one receives the other.
+bool divide_side_by_side(ObjectFinding &f, const reldisp::RegionMatch &m,
+                         int width, ReldispObject &o,
+                         ReldispObject &right_one) {
+  if (!pairs_part(o)) return false;
+  const double cut =
+      f.depth_check.divide(m.left, o.leftmost_disparity, o.rightmost_disparity);
+  if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return false;
+  right_one = o;
+  o.left.x1 = cut;
+  o.right.x1 = cut - o.leftmost_disparity;
+  o.rightmost_valid = 0;
+  o.rightmost_disparity = o.leftmost_disparity;
+  right_one.left.x0 = cut;
+  right_one.right.x0 = cut - right_one.rightmost_disparity;
+  right_one.leftmost_valid = 0;
+  right_one.leftmost_disparity = right_one.rightmost_disparity;
+  reldisp::measure_pairs(f.params, width, o);
+  reldisp::measure_pairs(f.params, width, right_one);
+  return true;
+}
+
+// An object whose two pairs stand too far apart for one mover, and which
+// the strips could not cut in two, is two movers in one region (a near
+// walker in front of a far one): their mean is a depth where nothing is.
+// The nearer pair stands, the near mover's own edge, since a mover in
+// front hides the one behind and not the other way round.
+void keep_nearer_mover(const ReldispParams &p, int width, ReldispObject &o) {
+  if (!pairs_part(o)) return;
+  if (o.leftmost_disparity < o.rightmost_disparity)
+    o.leftmost_valid = 0;
+  else
+    o.rightmost_valid = 0;
+  reldisp::measure_pairs(p, width, o);
+}
+
+// An object left with one valid pair, whose region holds more than that
+// mover (the figures behind a near walker, a neighbour it touches), is
+// trimmed to the columns the strips show at its pair's depth: its box is
+// the mover's, not the region's.  The other side's extremities, not a
+// pair, become the cut.
+void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
+  if (o.leftmost_valid == o.rightmost_valid) return;
+  const int side = o.leftmost_valid ? 0 : 1;
+  const double d = side == 0 ? o.leftmost_disparity : o.rightmost_disparity;
+  ReldispRegion region{};
+  region.x0 = o.left.x0;
+  region.x1 = o.left.x1;
+  region.y0 = o.left.y0;
+  region.y1 = o.left.y1;
+  const double cut = f.depth_check.reach(region, side, d);
+  if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return;
+  if (side == 0) {
+    o.left.x1 = cut;
+    o.right.x1 = cut - d;
+    o.rightmost_disparity = d;
+    o.left.right_at_border = o.right.right_at_border = 0;
+  } else {
+    o.left.x0 = cut;
+    o.right.x0 = cut - d;
+    o.leftmost_disparity = d;
+    o.left.left_at_border = o.right.left_at_border = 0;
+  }
+}
+
+// An object too doubtful to report a distance for (below min_confidence):
+// still listed, with its boxes and raw pair disparities, but not valid.
+void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
+                          ReldispObject &o) {
+  if (!o.valid || reldisp::confidence_of(o, evidence) >= p.min_confidence)
+    return;
+  o.leftmost_valid = o.rightmost_valid = 0;
+  reldisp::measure_pairs(p, width, o);
+}
+
+}  // namespace
+
+void find_objects(ObjectFinding &f, int width, int64_t timestamp,
+                  const reldisp::ExposureTimes &times,
+                  const reldisp::StereoViews *views, ReldispResult *result) {
+  const ReldispParams &p = f.params;
+  int pieces_left[RELDISP_MAX_OBJECTS] = {0};
+  int pieces_right[RELDISP_MAX_OBJECTS] = {0};
+  double evidence[RELDISP_MAX_OBJECTS] = {0.0};
+  for (int c = 0; c < 2; c++) {
+    const std::vector<ReldispRegion> &regions = f.regions[c];
+    result->n_regions[c] = static_cast<uint32_t>(regions.size());
+    for (size_t i = 0; i < regions.size(); i++)
+      result->regions[c][i] = regions[i];
+  }
+  uint32_t n = 0;
+  // Views exposed apart in time disagree at the extremities by the
+  // movers' own motion until the tracker brings them to one instant:
+  // their extremity pairs are not held against each other.
+  const reldisp::StereoViews *together = nullptr;
+  if (!p.separate_objects) {
+    // The paper's method: all of a camera's motion is one object.
+    const ReldispCameraMotion &l = result->cameras[RELDISP_CAMERA_LEFT];
+    const ReldispCameraMotion &r = result->cameras[RELDISP_CAMERA_RIGHT];
+    if (l.motion && r.motion) {
+      ReldispObject &o = result->objects[n];
+      fill_object(p, width, l, r, o);
+      // Nothing was matched or compared: the pairs' agreement alone.
+      evidence[n++] = reldisp::confirm_extremity_pairs(p, width, nullptr, o);
+      o.left_region = o.right_region = 0;
+      for (int c = 0; c < 2; c++)
+        for (uint32_t i = 0; i < result->n_regions[c]; i++)
+          result->regions[c][i].object = 0;
+    }
+  } else {
+    double skews[2];
+    f.tracker.skews(p, times, skews);
+    const double skew = std::max(std::fabs(skews[0]), std::fabs(skews[1]));
+    const auto matches = reldisp::match_regions(
+        p, width, result->regions[0], static_cast<int>(result->n_regions[0]),
+        result->regions[1], static_cast<int>(result->n_regions[1]), views,
+        skew);
+    if (skew <= kTogetherSkew) together = views;
+    if (together) prepare_depth_check(f, *together, width, result);
+    for (const reldisp::RegionMatch &m : matches) {
+      if (n >= RELDISP_MAX_OBJECTS) break;
+      ReldispObject &o = result->objects[n++];
+      fill_object(p, width, region_motion(result->cameras[0], m.left),
+                  region_motion(result->cameras[1], m.right), o);
+      keep_edge_only(p, width, m, o);
+      bool pictures_refute[2] = {false, false};
+      evidence[n - 1] =
+          m.quality * reldisp::confirm_extremity_pairs(p, width, together, o,
+                                                       &pictures_refute);
+      // The pictures are matched where a pair is in doubt: little evidence
+      // for it, or regions joined into one object.
+      const bool doubtful = evidence[n - 1] < kDoubtfulEvidence ||
+                            m.left_count > 1 || m.right_count > 1;
+      if (together && doubtful)
+        refuse_contradicted_pairs(f, m, width, o, pictures_refute);
+      o.left_region = m.left_first;
+      o.right_region = m.right_first;
+      pieces_left[n - 1] = m.left_count;
+      pieces_right[n - 1] = m.right_count;
+      if (together && n < RELDISP_MAX_OBJECTS &&
+          divide_side_by_side(f, m, width, o, result->objects[n])) {
+        // The regions name the left one of the two.
+        evidence[n] = evidence[n - 1];
+        pieces_left[n] = pieces_right[n] = 0;
+        n++;
+      }
+    }
+  }
+  bool doubtful[RELDISP_MAX_OBJECTS];
+  for (uint32_t k = 0; k < n; k++) {
+    doubtful[k] = evidence[k] < kDoubtfulEvidence;
+    // Withheld before the tracker sees it, so that no track follows it.
+    withhold_if_doubtful(p, width, evidence[k], result->objects[k]);
+  }
+  result->skew_ns =
+      f.tracker.update(p, width, timestamp, times, result->objects, doubtful, n,
+                       result->alignment);
+  // The pairs are final once the timing correction has refused its own.
+  // The tracker's own refusals may bring an object below the line.
+  for (uint32_t k = 0; k < n; k++) {
+    ReldispObject &o = result->objects[k];
+    // Only now: the time offset is estimated from both pairs, which, while
+    // it is not known, disagree by a mover's own speeds.
+    if (together) {
+      keep_nearer_mover(p, width, o);
+      trim_to_reach(f, o);
+    }
+    withhold_if_doubtful(p, width, evidence[k], o);
+    o.confidence = reldisp::confidence_of(o, evidence[k]);
+  }
+  // Nearest valid first; the pieces follow their objects.
+  int order[RELDISP_MAX_OBJECTS];
+  for (uint32_t k = 0; k < n; k++) order[k] = static_cast<int>(k);
+  std::stable_sort(order, order + n, [result](int x, int y) {
+    const ReldispObject &a = result->objects[x], &b = result->objects[y];
+    if (a.valid != b.valid) return a.valid > b.valid;
+    return a.disparity > b.disparity;
+  });
+  ReldispObject sorted[RELDISP_MAX_OBJECTS];
+  for (uint32_t k = 0; k < n; k++) sorted[k] = result->objects[order[k]];
+  n = std::min<uint32_t>(n, static_cast<uint32_t>(p.max_objects));
+  result->n_objects = n;
+  for (uint32_t k = 0; k < n; k++) {
+    result->objects[k] = sorted[k];
+    if (!p.separate_objects) continue;
+    const ReldispObject &o = result->objects[k];
+    for (int i = 0; i < pieces_left[order[k]]; i++)
+      result->regions[0][o.left_region + i].object = static_cast<int>(k);
+    for (int i = 0; i < pieces_right[order[k]]; i++)
+      result->regions[1][o.right_region + i].object = static_cast<int>(k);
+  }
+  for (uint32_t k = n; k < RELDISP_MAX_OBJECTS; k++)
+    std::memset(&result->objects[k], 0, sizeof(result->objects[k]));
+}
+
+}  // namespace reldisp
