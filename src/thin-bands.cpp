@@ -161,11 +161,7 @@ void ThinBands::collect_pieces() {
       const int i = stack_.back();
       stack_.pop_back();
       const int x = i % bx, y = i / bx;
-      p.x0 = std::min(p.x0, x);
-      p.x1 = std::max(p.x1, x + 1);
-      p.y0 = std::min(p.y0, y);
-      p.y1 = std::max(p.y1, y + 1);
-      p.blocks++;
+      p.add_block(x, y);
       for (int ny = std::max(0, y - 1); ny <= std::min(by - 1, y + 1); ny++)
         take(ny, std::max(0, x - kRowGap), std::min(bx, x + kRowGap + 1), id);
     }
@@ -279,12 +275,7 @@ void ThinBands::split_tall_pieces() {
     const int x = block % bx, y = block / bx;
     const int split = split_of[first_column[i] + x - column0[i]];
     if (split >= 0) i = split;
-    Piece &p = pieces_[i];
-    p.x0 = std::min(p.x0, x);
-    p.x1 = std::max(p.x1, x + 1);
-    p.y0 = std::min(p.y0, y);
-    p.y1 = std::max(p.y1, y + 1);
-    p.blocks++;
+    pieces_[i].add_block(x, y);
   }
   // A tall piece all cut up keeps no columns.
   for (int i = 0; i < n; i++)

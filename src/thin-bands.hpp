@@ -7,6 +7,7 @@
 
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,14 @@ class ThinBands {
     int x0, y0, x1, y1;  // blocks, [x0, x1) x [y0, y1)
     int blocks;
     int chain;
+    // Block (x, y) joins the piece: its box grows to hold it.
+    void add_block(int x, int y) {
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x + 1);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y + 1);
+      blocks++;
+    }
   };
   bool moving_at(int x, int y) const;
   // Marks the moving blocks thin in their columns; false when too few
