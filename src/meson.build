@@ -2,6 +2,7 @@ reldisp_core_sources = files(
   'analyzer.cpp',
   'canvas.cpp',
   'scene.cpp',
+  'scene-world.cpp',
   'camera-motion.cpp',
   'block-grid.cpp',
   'depth-check.cpp',

@@ -19,32 +19,11 @@
 #include "lens.hpp"
 #include "reldisp-scene.h"
 #include "scene-noise.hpp"
+#include "scene-world.hpp"
+
+using namespace reldisp::scene;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kCameraHeight = 1.3;  // metres above the floor
-constexpr double kWallDepth = 6.0;     // metres
-constexpr double kCrowdWallDepth = 12.0;
-constexpr double kDeg = kPi / 180.0;
-
-// Figure geometry in its own plane: s across (m, + to the image right), y up
-// from the floor (m).
-constexpr double kTorsoHalfWidth = 0.15;
-constexpr double kShoulderS = 0.17, kShoulderY = 1.42;
-constexpr double kArmLength = 0.55, kArmRadius = 0.045;
-constexpr double kHeadY = 1.6, kHeadRadius = 0.11;
-// The rectangle of a figure's plane that holds every body part, with arms at
-// any angle: |s| <= kFigureReach, 0 <= y <= kFigureTop.
-constexpr double kFigureReach = kShoulderS + kArmLength + kArmRadius;
-constexpr double kFigureTop = kShoulderY + kArmLength + kArmRadius;
-constexpr double kLowestHand = kShoulderY - kArmLength - kArmRadius;
-static_assert(kFigureTop > kHeadY + kHeadRadius &&
-                  kFigureReach > kTorsoHalfWidth && kLowestHand > 0.0,
-              "the rectangle holds the head, torso and arms; legs start "
-              "at the floor");
-// Beyond rounding: a point this far outside a part's bounds is outside it.
-constexpr double kBoundsSlack = 1e-9;
 
 using reldisp::scene_noise::splitmix;
 using reldisp::scene_noise::unit;
@@ -116,128 +95,6 @@ class Texture {
   std::vector<float> texels_;
 };
 
-struct Vec3 {
-  double x, y, z;
-};
-
-struct Figure {
-  double x, z;          // centre on the floor, metres
-  double yaw;           // rotation of the figure's plane about the vertical
-  double arm_angle[2];  // outward from hanging, [0] the -s arm, [1] the +s arm
-};
-
-// What ray casting needs of a figure, computed once per frame.
-struct FigureGeometry {
-  Figure figure;
-  double cos_yaw, sin_yaw;
-  double arm[2][4];         // shoulder and hand: ax, ay, bx, by
-  double arm_bounds[2][4];  // s0, s1, y0, y1 of each arm's capsule
-};
-
-struct Camera {
-  Vec3 position;
-  double yaw;  // toward +X is positive
-  double cos_yaw, sin_yaw;
-  double focal;
-  double cx, cy;
-  reldisp::Lens lens;  // its radial distortion about (cx, cy)
-};
-
-// The crowd's tape: a strip of kBandHalfHeight each side of a line at
-// kBandY that ripples up and down, in the plane z = kBandDepth, over
-// |x| <= kBandHalfLength.
-constexpr double kBandDepth = 3.5;
-constexpr double kBandY = 1.9;
-constexpr double kBandHalfHeight = 0.025;
-constexpr double kBandHalfLength = 5.0;
-constexpr double kBandRipple = 0.06;  // the most the line moves, m
-
-double band_centre(double x, double t) {
-  return kBandY + 0.04 * std::sin(2 * kPi * (x / 1.3 - 0.8 * t)) +
-         0.02 * std::sin(2 * kPi * (x / 0.45 + 1.7 * t));
-}
-
-// A figure's shadow on the floor: an ellipse in front of it and to its
-// right (a light high behind the figures), darkening the floor by
-// kShadowDepth inside a soft rim of kShadowRim.
-constexpr double kShadowOffsetX = 0.1, kShadowOffsetZ = -0.2;
-constexpr double kShadowRadiusX = 0.22, kShadowRadiusZ = 0.2;
-constexpr double kShadowDepth = 0.45, kShadowRim = 0.15;
-
-// What besides the figures a scenario shows.
-struct Scenery {
-  double wall_depth = kWallDepth;
-  bool floor = false;  // a textured floor below the wall, with shadows
-  bool band = false;   // the tape
-  double t = 0.0;      // for the tape's ripple
-};
-
-Scenery scenery_at(const ReldispSceneParams &p, double t) {
-  Scenery s;
-  s.t = t;
-  if (p.scenario == RELDISP_SCENARIO_CROWD) {
-    s.wall_depth = kCrowdWallDepth;
-    s.floor = true;
-    s.band = true;
-  }
-  return s;
-}
-
-bool in_capsule(double s, double y, double ax, double ay, double bx, double by,
-                double r) {
-  const double vx = bx - ax, vy = by - ay;
-  const double len2 = vx * vx + vy * vy;
-  double k = ((s - ax) * vx + (y - ay) * vy) / len2;
-  k = std::clamp(k, 0.0, 1.0);
-  const double dx = s - (ax + k * vx), dy = y - (ay + k * vy);
-  return dx * dx + dy * dy <= r * r;
-}
-
-void arm_ends(const Figure &f, int side, double &ax, double &ay, double &bx,
-              double &by) {
-  const double sign = side == 0 ? -1.0 : 1.0;
-  ax = sign * kShoulderS;
-  ay = kShoulderY;
-  bx = ax + sign * kArmLength * std::sin(f.arm_angle[side]);
-  by = ay - kArmLength * std::cos(f.arm_angle[side]);
-}
-
-FigureGeometry geometry_of(const Figure &f) {
-  FigureGeometry g;
-  g.figure = f;
-  g.cos_yaw = std::cos(f.yaw);
-  g.sin_yaw = std::sin(f.yaw);
-  for (int side = 0; side < 2; side++) {
-    const double *a = g.arm[side];
-    arm_ends(f, side, g.arm[side][0], g.arm[side][1], g.arm[side][2],
-             g.arm[side][3]);
-    const double reach = kArmRadius + kBoundsSlack;
-    g.arm_bounds[side][0] = std::min(a[0], a[2]) - reach;
-    g.arm_bounds[side][1] = std::max(a[0], a[2]) + reach;
-    g.arm_bounds[side][2] = std::min(a[1], a[3]) - reach;
-    g.arm_bounds[side][3] = std::max(a[1], a[3]) + reach;
-  }
-  return g;
-}
-
-// 0 outside; otherwise a body part: 1 legs, 2 torso, 3 head, 4 arms.
-int body_part(const FigureGeometry &g, double s, double y) {
-  if (y < 0.0 || y > kFigureTop + kBoundsSlack) return 0;
-  if (y > kHeadY - kHeadRadius &&
-      s * s + (y - kHeadY) * (y - kHeadY) <= kHeadRadius * kHeadRadius)
-    return 3;
-  for (int side = 0; side < 2; side++) {
-    const double *a = g.arm[side], *bounds = g.arm_bounds[side];
-    if (s < bounds[0] || s > bounds[1] || y < bounds[2] || y > bounds[3])
-      continue;
-    if (in_capsule(s, y, a[0], a[1], a[2], a[3], kArmRadius)) return 4;
-  }
-  if (std::fabs(s) <= kTorsoHalfWidth && y >= 0.85 && y <= 1.45) return 2;
-  if (std::fabs(s) <= 0.05 && y > 1.45 && y <= 1.52) return 2;
-  if (y >= 0.0 && y < 0.86 && std::fabs(std::fabs(s) - 0.08) <= 0.06) return 1;
-  return 0;
-}
-
 // The surfaces: fixed, the same in every scene, so made once in a process
 // (each source element and each test case makes its own scene).
 struct Textures {
@@ -269,131 +126,6 @@ struct _ReldispScene {
 };
 
 namespace {
-
-double triangle(double phase) {
-  const double p = phase - std::floor(phase);
-  return p < 0.5 ? 2 * p : 2 - 2 * p;
-}
-
-// Arms swinging at their own pace about a mean angle (degrees).
-Figure walker(double x, double z, double t, double rate, double phase) {
-  const double a = (12 + 9 * std::sin(2 * kPi * rate * t + phase)) * kDeg;
-  const double b = (12 + 9 * std::sin(2 * kPi * rate * t + phase + 1.3)) * kDeg;
-  return {x, z, 0.0, {a, b}};
-}
-
-// Back and forth between -reach and reach metres over period seconds.
-double pace(double t, double period, double phase, double reach) {
-  return reach * (2 * triangle(t / period + phase) - 1);
-}
-
-int crowd_at(double t, Figure *out) {
-  // Each lane beyond its view at either end: the figures enter and leave,
-  // and near the edge one camera sees a figure the other does not yet.
-  out[0] = walker(pace(t, 11.0, 0.0, 1.9), 1.5, t, 1.1, 0.0);
-  out[1] = walker(pace(t, 9.0, 0.3, 2.5), 2.5, t, 1.3, 1.0);
-  // Walking away and back, diagonally.
-  out[2] = walker(-0.3 + pace(t, 10.0, 0.6, 0.6),
-                  3.3 + 1.3 * triangle(t / 10.0 + 0.6), t, 0.9, 2.0);
-  out[3] = walker(pace(t, 13.0, 0.5, 3.6), 5.0, t, 1.2, 3.0);
-  out[4] = walker(pace(t, 16.0, 0.15, 4.4), 6.5, t, 1.0, 4.0);
-  // Standing far off, waving.
-  const double wave = (25 + 20 * std::sin(2 * kPi * 0.7 * t)) * kDeg;
-  out[5] = {1.6, 8.0, 0.0, {8 * kDeg, wave}};
-  return 6;
-}
-
-int figures_at(const ReldispSceneParams &p, double t, Figure *out) {
-  switch (p.scenario) {
-    case RELDISP_SCENARIO_WALK: {
-      const double swing = (10 + 8 * std::sin(2 * kPi * 1.3 * t)) * kDeg;
-      out[0] = {0.0, 0.7 + 1.0 * triangle(t / 6.0), 0.0, {swing, swing}};
-      return 1;
-    }
-    case RELDISP_SCENARIO_ROTATE: {
-      const double hang = (12 + 4 * std::sin(2 * kPi * 1.1 * t)) * kDeg;
-      out[0] = {
-          0.0, 1.0, 50 * kDeg * std::sin(2 * kPi * t / 4.0), {hang, hang}};
-      return 1;
-    }
-    case RELDISP_SCENARIO_STAND: {
-      const double wave = (20 + 14 * std::sin(2 * kPi * 0.9 * t)) * kDeg;
-      out[0] = {0.0, p.distance, 0.0, {wave, 8 * kDeg}};
-      return 1;
-    }
-    case RELDISP_SCENARIO_TWO: {
-      const double a = (10 + 10 * std::sin(2 * kPi * 1.1 * t)) * kDeg;
-      const double b = (15 + 10 * std::sin(2 * kPi * 0.8 * t + 2)) * kDeg;
-      // Apart in the picture, so that each can be measured on its own.
-      out[0] = {-0.45 + 0.12 * std::sin(2 * kPi * 0.2 * t),
-                1.8 + 0.3 * std::sin(2 * kPi * t / 5.0),
-                0.0,
-                {a, a}};
-      out[1] = {0.75 + 0.1 * std::sin(2 * kPi * 0.15 * t + 1),
-                3.2 + 0.4 * std::sin(2 * kPi * t / 7.0 + 1),
-                0.0,
-                {b, b}};
-      return 2;
-    }
-    case RELDISP_SCENARIO_CROSS: {
-      // Walking sideways in opposite directions, the far one passing behind
-      // the near one twice per 8 s period.
-      const double a = (12 + 8 * std::sin(2 * kPi * 1.2 * t)) * kDeg;
-      const double b = (12 + 8 * std::sin(2 * kPi * 0.9 * t + 1)) * kDeg;
-      const double s = 2 * triangle(t / 8.0) - 1;
-      out[0] = {-0.7 * s, 1.6, 0.0, {a, a}};
-      out[1] = {1.2 * s, 3.2, 0.0, {b, b}};
-      return 2;
-    }
-    case RELDISP_SCENARIO_SIDEWAYS: {
-      // 1.2 m each way at 0.8 m/s: a turn every 1.5 s.
-      const double swing = (12 + 8 * std::sin(2 * kPi * 1.3 * t)) * kDeg;
-      out[0] = {0.6 * (2 * triangle(t / 3.0) - 1), 2.0, 0.0, {swing, swing}};
-      return 1;
-    }
-    case RELDISP_SCENARIO_STILL:
-      out[0] = {0.0, p.distance, 0.0, {8 * kDeg, 8 * kDeg}};
-      return 1;
-    case RELDISP_SCENARIO_CROWD:
-      return crowd_at(t, out);
-  }
-  return 0;
-}
-
-Camera camera_for(const ReldispSceneParams &p, int view, int width,
-                  int height) {
-  Camera c;
-  const double sign = view == RELDISP_CAMERA_LEFT ? -1.0 : 1.0;
-  c.position = {sign * p.baseline / 2, kCameraHeight, 0.0};
-  c.yaw = -sign * p.convergence * kDeg / 2;  // both turn toward the centre
-  c.cos_yaw = std::cos(c.yaw);
-  c.sin_yaw = std::sin(c.yaw);
-  c.focal = (width / 2.0) / std::tan(p.hfov * kDeg / 2);
-  c.cx = width / 2.0;
-  c.cy = height / 2.0 + (view == RELDISP_CAMERA_RIGHT ? p.vertical_shift : 0);
-  c.lens.k1 = p.distortion;
-  c.lens.focal = c.focal;
-  c.lens.cx = c.cx;
-  c.lens.cy = c.cy;
-  return c;
-}
-
-// World point to image; false when behind the camera.
-bool project(const Camera &c, const Vec3 &w, double &u, double &v) {
-  const double dx = w.x - c.position.x, dy = w.y - c.position.y,
-               dz = w.z - c.position.z;
-  const double cs = std::cos(c.yaw), sn = std::sin(c.yaw);
-  const double xc = dx * cs - dz * sn;
-  const double zc = dx * sn + dz * cs;
-  if (zc <= 1e-6) return false;
-  u = c.cx + c.focal * xc / zc;
-  v = c.cy - c.focal * dy / zc;
-  return true;
-}
-
-Vec3 figure_point(const Figure &f, double s, double y) {
-  return {f.x + s * std::cos(f.yaw), y, f.z + s * std::sin(f.yaw)};
-}
 
 // Pixels [x0, x1) x [y0, y1) that a figure may cover: the image of the
 // rectangle of its plane that holds every body part (with arms at any
@@ -430,18 +162,6 @@ struct ImageBounds {
   }
 };
 
-// Points along the edge of a figure's shadow: where the floor stops
-// darkening, so they bound the shadow's pixels and hold its extremities.
-template <typename Visit>
-void shadow_edge(const Figure &f, Visit visit) {
-  constexpr int kSamples = 96;
-  for (int k = 0; k < kSamples; k++) {
-    const double a = 2 * kPi * k / kSamples;
-    visit(Vec3{f.x + kShadowOffsetX + kShadowRadiusX * std::cos(a), 0.0,
-               f.z + kShadowOffsetZ + kShadowRadiusZ * std::sin(a)});
-  }
-}
-
 // The pixels the tape may cover at any ripple.
 PixelBox band_pixels(const Camera &cam, int width, int height) {
   ImageBounds b;
@@ -475,14 +195,6 @@ PixelBox figure_pixels(const Camera &cam, const Figure &f, bool shadow,
   if (shadow) shadow_edge(f, [&](const Vec3 &w) { in_front &= b.add(cam, w); });
   if (!in_front) return {0, 0, width, height};
   return b.pixels(width, height);
-}
-
-double brightness_at(const ReldispSceneParams &p, double t) {
-  if (p.flicker <= 0) return 1.0;
-  // Auto-exposure steps every 0.8 s plus a slow beat of the mains flicker.
-  const uint64_t step = static_cast<uint64_t>(std::floor(t / 0.8) + 1e6);
-  const double jump = unit(splitmix(step ^ 0x5eedULL)) * 2 - 1;
-  return 1.0 + p.flicker * (0.7 * jump + 0.3 * std::sin(2 * kPi * 3.0 * t));
 }
 
 struct Sample {
@@ -678,50 +390,6 @@ const char *check_params(const ReldispSceneParams &p) {
   if (!(p.blur >= 0 && p.blur <= 10)) return "blur must be in [0, 10] px";
   if (!(std::fabs(p.distortion) <= 0.5)) return "distortion must be within 0.5";
   return nullptr;
-}
-
-// Points along a figure's silhouette (and its shadow's edge) in the
-// world: where its extremities in a picture lie.
-std::vector<Vec3> outline_of(const Figure &f, bool shadow) {
-  std::vector<std::array<double, 2>> outline;
-  for (int k = 0; k < 48; k++) {
-    const double a = 2 * kPi * k / 48;
-    outline.push_back(
-        {kHeadRadius * std::cos(a), kHeadY + kHeadRadius * std::sin(a)});
-  }
-  for (int side = 0; side < 2; side++) {
-    double ax, ay, bx, by;
-    arm_ends(f, side, ax, ay, bx, by);
-    for (int k = 0; k < 48; k++) {
-      const double a = 2 * kPi * k / 48;
-      outline.push_back(
-          {ax + kArmRadius * std::cos(a), ay + kArmRadius * std::sin(a)});
-      outline.push_back(
-          {bx + kArmRadius * std::cos(a), by + kArmRadius * std::sin(a)});
-    }
-  }
-  // Straight edges are sampled along their length: a silhouette cut by
-  // the frame edge has its extreme where the edge leaves the picture.
-  auto edge = [&](double s0, double y0, double s1, double y1) {
-    for (int k = 0; k <= 32; k++)
-      outline.push_back({s0 + (s1 - s0) * k / 32, y0 + (y1 - y0) * k / 32});
-  };
-  for (double s : {-kTorsoHalfWidth, kTorsoHalfWidth}) edge(s, 0.85, s, 1.45);
-  for (double s : {-0.14, 0.14}) edge(s, 0.0, s, 0.86);
-  for (int side = 0; side < 2; side++) {
-    double ax, ay, bx, by;
-    arm_ends(f, side, ax, ay, bx, by);
-    const double len = std::hypot(bx - ax, by - ay);
-    const double nx = -(by - ay) / len * kArmRadius;
-    const double ny = (bx - ax) / len * kArmRadius;
-    edge(ax + nx, ay + ny, bx + nx, by + ny);
-    edge(ax - nx, ay - ny, bx - nx, by - ny);
-  }
-  std::vector<Vec3> points;
-  for (const auto &pt : outline)
-    points.push_back(figure_point(f, pt[0], pt[1]));
-  if (shadow) shadow_edge(f, [&](const Vec3 &w) { points.push_back(w); });
-  return points;
 }
 
 }  // namespace
