@@ -48,6 +48,9 @@ constexpr int kLeastTelling = 2;
 // of the disparity (the reduced match's own error is a reduced px).
 constexpr double kAgreePixels = 1.5;
 constexpr double kAgreeFraction = 0.15;
+// A run of strips at one depth goes on across at most this many strips
+// that tell nothing.
+constexpr int kRunGap = 4;
 
 // A cached sample: the frame it was read in above kSampleBits, whether it
 // moves (bit 8) and its luma (bits 0-7).
@@ -315,6 +318,78 @@ double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
   const int column =
       side == 0 ? box.x0 + cut * kStripColumns : box.x1 - cut * kStripColumns;
   return static_cast<double>(column * scale_);
+}
+
+std::vector<DepthCheck::Run> DepthCheck::runs(const ReldispRegion &g,
+                                              int least_strips) {
+  std::vector<Run> found;
+  if (!ready()) return found;
+  const Box box = reduced_box(g);
+  int k0, k1;
+  if (!search_window(min_d_, max_d_, k0, k1)) return found;
+  const int n = (box.x1 - box.x0) / kStripColumns;
+  const int row_step = cut_row_step(box);
+  // Each strip's disparity where one fits clearly better than any other
+  // beyond the agreement (reduced px), NaN where none does.
+  // Whether it moves at all.
+  std::vector<double> best(n, NAN);
+  std::vector<char> moving(n, 0);
+  for (int s = 0; s < n; s++) {
+    const int a = box.x0 + s * kStripColumns;
+    if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1, row_step) <
+        kLeastSamples)
+      continue;
+    moving[s] = 1;
+    const auto least = std::min_element(costs_.begin(), costs_.end());
+    const double d = k0 + static_cast<double>(least - costs_.begin());
+    // Not a tie: a texture that repeats fits as well a period away.
+    const uint32_t elsewhere = least_cost(k0, d, agreement(d), false);
+    if (elsewhere > *least && elsewhere >= kClearlyBetter * *least) best[s] = d;
+  }
+  // Runs of strips at the disparity of their first one (within the
+  // agreement), over at most kRunGap strips in a row that tell nothing.
+  for (int s = 0; s < n;) {
+    if (std::isnan(best[s])) {
+      s++;
+      continue;
+    }
+    const double d = best[s];
+    int count = 0, last = s;
+    double sum = 0.0;
+    for (int t = s; t < n; t++) {
+      if (std::isnan(best[t])) {
+        if (t - last > kRunGap) break;
+        continue;
+      }
+      if (std::fabs(best[t] - d) > agreement(d)) break;
+      count++;
+      sum += best[t];
+      last = t;
+    }
+    if (count >= least_strips) {
+      int before = s, after = last + 1;
+      // Out over strips that move but tell no depth: a still strip is
+      // no part of a mover's edge (the floor or the wall there may fit
+      // at any depth).
+      while (before > 0 && moving[before - 1] && std::isnan(best[before - 1]))
+        before--;
+      while (after < n && moving[after] && std::isnan(best[after])) after++;
+      Run run;
+      run.x0 = (box.x0 + s * kStripColumns) * scale_;
+      run.x1 = (box.x0 + (last + 1) * kStripColumns) * scale_;
+      run.disparity = sum / count * scale_;
+      run.strips = count;
+      run.outer0 = before == 0 && moving[0]
+                       ? g.x0
+                       : (box.x0 + before * kStripColumns) * scale_;
+      run.outer1 = after == n && moving[n - 1]
+                       ? g.x1
+                       : (box.x0 + after * kStripColumns) * scale_;
+      found.push_back(run);
+    }
+    s = last + 1;
+  }
+  return found;
 }
 
 }  // namespace reldisp

@@ -53,6 +53,18 @@ class DepthCheck {
   // that mover).
   double reach(const ReldispRegion &region, int side, double disparity);
 
+  // The movers the left view's region holds at one disparity each, as
+  // its strips show them across at least least_strips of them: their
+  // columns (px), and their disparities as the strips see them (px, to a
+  // reduced px).  Beyond x0 and x1 their edges may lie as far as outer0
+  // and outer1, over strips that tell nothing.  Left to right.
+  struct Run {
+    double x0, x1, disparity;
+    int strips;
+    double outer0, outer1;
+  };
+  std::vector<Run> runs(const ReldispRegion &region, int least_strips);
+
  private:
   // A coarse sample of camera's picture at reduced (x, y): the mean of a
   // few pixels, and whether they move.

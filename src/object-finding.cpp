@@ -170,6 +170,121 @@ bool divide_side_by_side(ObjectFinding &f, const reldisp::RegionMatch &m,
   return true;
 }
 
+// A mover found inside a region by its depth: its strips across at least
+// kInnerLeastStrips strips (8 px each at 640x480), apart from the pairs
+// of the region's objects by more than kInnerApartPixels or
+// kInnerApartFraction of its disparity (one mover's depth).
+constexpr int kInnerLeastStrips = 4;
+constexpr double kInnerApartPixels = 2.0;
+constexpr double kInnerApartFraction = 0.15;
+// Its edges are looked for every kInnerEdgeStep px outward of its strips,
+// where the pictures still fit as an edge seen twice (correlation), and
+// its two pairs must agree within kInnerPairsAgree px.
+constexpr double kInnerEdgeStep = 4.0;
+constexpr double kInnerEdgeAgreement = 0.65;
+constexpr double kInnerPairsAgree = 1.0;
+// A region matched with nothing is no evidence of one thing in both views.
+constexpr double kUnmatchedQuality = 0.5;
+
+// Whether a disparity is another mover's than every valid pair of the
+// n objects at own: apart by more than one mover's depth.
+bool apart_from_pairs(const ReldispObject *own, int n, double disparity) {
+  const double apart =
+      std::max(kInnerApartPixels, kInnerApartFraction * disparity);
+  for (int k = 0; k < n; k++) {
+    const ReldispObject &o = own[k];
+    if (o.leftmost_valid &&
+        std::fabs(disparity - o.leftmost_disparity) <= apart)
+      return false;
+    if (o.rightmost_valid &&
+        std::fabs(disparity - o.rightmost_disparity) <= apart)
+      return false;
+  }
+  return true;
+}
+
+// A mover at its own depth inside a region that holds others (a near
+// walker with farther figures sticking out on both sides, or a region the
+// other view splits otherwise and nothing matched): the region's
+// extremities are the others', so its edges are no extremities, only
+// where the strips pass to its depth.  Where the pictures at both its
+// edges fit at one disparity, it is an object of its own (inner, with
+// evidence), its pairs at those edges, its boxes' other fields from o.
+bool measure_run(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
+                 const reldisp::StereoViews &views,
+                 const reldisp::DepthCheck::Run &run, const ReldispObject &o,
+                 ReldispObject &inner, double &evidence) {
+  double refined[2], correlation = 1.0;
+  double edges[2] = {run.x0, run.x1};
+  const double outer[2] = {run.outer0, run.outer1};
+  for (int side = 0; side < 2; side++) {
+    // The edge lies between the run's last strip and the next that tells
+    // another depth: the outermost place the pictures still fit, going out
+    // from the run; beyond it they show what lies behind.
+    reldisp::Agreement a{NAN, 0};
+    const double step = side == 0 ? -kInnerEdgeStep : kInnerEdgeStep;
+    for (double x = edges[side]; side == 0 ? x >= outer[0] : x <= outer[1];
+         x += step) {
+      const reldisp::Agreement at = reldisp::extremity_agreement(
+          views, side, x, x - run.disparity, m.left.y0, m.left.y1,
+          f.params.vertical_offset, reldisp::kWidestExtremitySearch);
+      if (!std::isfinite(at.correlation)) continue;
+      if (at.correlation < kInnerEdgeAgreement ||
+          std::abs(at.shift) >= reldisp::kWidestExtremitySearch)
+        break;
+      a = at;
+      edges[side] = x;
+    }
+    if (!std::isfinite(a.correlation)) return false;
+    refined[side] = std::lround(run.disparity) - a.peak;
+    correlation = std::min(correlation, a.correlation);
+  }
+  if (std::fabs(refined[0] - refined[1]) > kInnerPairsAgree) return false;
+  inner = o;
+  inner.left.x0 = edges[0];
+  inner.left.x1 = edges[1];
+  inner.right.x0 = edges[0] - refined[0];
+  inner.right.x1 = edges[1] - refined[1];
+  inner.left.left_at_border = inner.left.right_at_border = 0;
+  inner.right.left_at_border = inner.right.right_at_border = 0;
+  inner.leftmost_disparity = refined[0];
+  inner.rightmost_disparity = refined[1];
+  inner.leftmost_valid = inner.rightmost_valid = 1;
+  reldisp::measure_pairs(f.params, width, inner);
+  evidence = m.quality * correlation;
+  return true;
+}
+
+// An object of one region per view whose two pairs agree as one mover's
+// and that the pictures bear out: no other mover is looked for inside it.
+bool settled(const ReldispObject &o, double evidence,
+             const reldisp::RegionMatch &m) {
+  return o.leftmost_valid && o.rightmost_valid &&
+         !reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity) &&
+         evidence >= kDoubtfulEvidence && m.left_count == 1 &&
+         m.right_count == 1;
+}
+
+// The movers inside m's left region at depths other than the pairs of
+// the n_own objects made of m (at own), each an object of its own with
+// the first one's boxes, into out (room for room of them, with their
+// evidence); returns how many.
+int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
+                      int width, const reldisp::StereoViews &views,
+                      const ReldispObject *own, int n_own, ReldispObject *out,
+                      double *evidence, int room) {
+  int added = 0;
+  for (const reldisp::DepthCheck::Run &run :
+       f.depth_check.runs(m.left, kInnerLeastStrips)) {
+    if (added >= room) break;
+    if (apart_from_pairs(own, n_own, run.disparity) &&
+        measure_run(f, m, width, views, run, own[0], out[added],
+                    evidence[added]))
+      added++;
+  }
+  return added;
+}
+
 // An object whose two pairs stand too far apart for one mover, and which
 // the strips could not cut in two, is two movers in one region (a near
 // walker in front of a far one): their mean is a depth where nothing is.
@@ -269,6 +384,7 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
     if (together) prepare_depth_check(f, *together, width, result);
     for (const reldisp::RegionMatch &m : matches) {
       if (n >= RELDISP_MAX_OBJECTS) break;
+      const uint32_t first = n;
       ReldispObject &o = result->objects[n++];
       fill_object(p, width, region_motion(result->cameras[0], m.left),
                   region_motion(result->cameras[1], m.right), o);
@@ -294,7 +410,46 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
         pieces_left[n] = pieces_right[n] = 0;
         n++;
       }
+      if (together && !settled(o, evidence[first], m)) {
+        const int added = add_movers_inside(
+            f, m, width, *together, result->objects + first,
+            static_cast<int>(n - first), result->objects + n, evidence + n,
+            static_cast<int>(RELDISP_MAX_OBJECTS - n));
+        for (int k = 0; k < added; k++)
+          pieces_left[n + k] = pieces_right[n + k] = 0;
+        n += added;
+      }
     }
+    // A region matched with nothing (the movers behind a near one fall
+    // into the two views' regions differently) may still hold movers the
+    // strips find at their own depths.
+    if (together)
+      for (int i = 0; i < static_cast<int>(result->n_regions[0]); i++) {
+        if (n >= RELDISP_MAX_OBJECTS) break;
+        const bool matched =
+            std::any_of(matches.begin(), matches.end(), [i](const auto &m) {
+              return i >= m.left_first && i < m.left_first + m.left_count;
+            });
+        if (matched) continue;
+        reldisp::RegionMatch alone{};
+        alone.left_first = i;
+        alone.left = alone.right = result->regions[0][i];
+        alone.quality = kUnmatchedQuality;
+        ReldispObject nothing;
+        fill_object(p, width, region_motion(result->cameras[0], alone.left),
+                    region_motion(result->cameras[1], alone.left), nothing);
+        nothing.leftmost_valid = nothing.rightmost_valid = 0;
+        const int added = add_movers_inside(
+            f, alone, width, *together, &nothing, 1, result->objects + n,
+            evidence + n, static_cast<int>(RELDISP_MAX_OBJECTS - n));
+        for (int k = 0; k < added; k++, n++) {
+          result->objects[n].left_region = i;
+          result->objects[n].right_region = -1;
+          // The region names the first of them.
+          pieces_left[n] = k == 0;
+          pieces_right[n] = 0;
+        }
+      }
   }
   bool doubtful[RELDISP_MAX_OBJECTS];
   for (uint32_t k = 0; k < n; k++) {

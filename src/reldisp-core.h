@@ -199,9 +199,10 @@ typedef struct
   int top_at_border;
   int bottom_at_border;
   /* Index in ReldispResult.objects of the object it belongs to (one object
-   * may have several neighbouring regions, the pieces of one mover); -1 when
-   * no region of the other camera matched it (it is not paired by force) or
-   * its object is beyond max_objects. */
+   * may have several neighbouring regions, the pieces of one mover, and a
+   * region may hold a nearer mover found at its own depth as well); -1 when
+   * no region of the other camera matched it (it is not paired by force)
+   * and it holds no such mover, or its object is beyond max_objects. */
   int object;
 } ReldispRegion;
 
@@ -246,7 +247,9 @@ typedef struct
    * movers at its depth (another mover the region holds cut off). */
   ReldispCameraMotion left;
   ReldispCameraMotion right;
-  /* Its first region in ReldispResult.regions[LEFT] and [RIGHT]. */
+  /* Its first region in ReldispResult.regions[LEFT] and [RIGHT]; an object
+   * found inside a left region that no right region matched (a nearer
+   * mover the pictures show at its own depth) has right_region -1. */
   int left_region;
   int right_region;
 } ReldispObject;

@@ -40,7 +40,7 @@ core_suites = {
   'depth-check' : ['test-depth-check.cpp', 60, [
     'refutes-only-other-depths', 'each-frame-read-anew',
     'no-evidence-refutes-nothing', 'extremity-band-rows-that-move',
-    'extremity-band-rows-of-a-tape',
+    'extremity-band-rows-of-a-tape', 'runs-inside',
   ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',

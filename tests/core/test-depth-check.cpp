@@ -2,7 +2,8 @@
 //
 // The pictures' evidence at a mover's extremities: the depth check inward
 // of an extremity (a textured mover bears out its own disparity and
-// refutes one it is not at), and the band compared at an extremity.
+// refutes one it is not at), the band compared at an extremity, and a
+// nearer mover found inside a region by its depth.
 
 #include <glib.h>
 
@@ -213,6 +214,78 @@ void test_extremity_band_rows_of_a_tape() {
   }
 }
 
+// A near bar in front of a far one that sticks out beside it on both
+// sides: the region's extremities are the far bar's, the strips find the
+// near one at its own depth between two runs at the far one's, and the
+// pictures fit at the near one's edges.
+void test_runs_inside() {
+  constexpr int kFar = 6, kNear = 20, kNearX0 = 130, kNearX1 = 190;
+  Views v;
+  draw(v, 60, 200, kFar);
+  for (int y = 40; y < 160; y++)
+    for (int x = kNearX0; x < kNearX1; x++) {
+      const uint8_t value = texture(x, y, 3);
+      v.left[static_cast<size_t>(y) * kWidth + x] = value;
+      v.right[static_cast<size_t>(y) * kWidth + x - kNear] = value;
+    }
+  reldisp::DepthCheck check;
+  const double thresholds[2] = {4.0, 4.0};
+  check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  const std::vector<reldisp::DepthCheck::Run> runs =
+      check.runs(region(60, 260), 4);
+  int near = 0, far_before = 0, far_after = 0;
+  for (const reldisp::DepthCheck::Run &run : runs) {
+    g_test_message("run %.0f-%.0f (out to %.0f-%.0f) at %.1f px, %d strips",
+                   run.x0, run.x1, run.outer0, run.outer1, run.disparity,
+                   run.strips);
+    g_assert_cmpfloat(run.outer0, <=, run.x0);
+    g_assert_cmpfloat(run.outer1, >=, run.x1);
+    // To the reduced match's pixel (2 px here), and within a strip (8 px)
+    // of the bars' edges.
+    if (std::fabs(run.disparity - kNear) <= 2.0) {
+      near++;
+      g_assert_cmpfloat(std::fabs(run.x0 - kNearX0), <=, 8.0);
+      g_assert_cmpfloat(std::fabs(run.x1 - kNearX1), <=, 8.0);
+    } else {
+      g_assert_cmpfloat(std::fabs(run.disparity - kFar), <=, 2.0);
+      far_before += run.x1 <= kNearX0 + 8;
+      far_after += run.x0 >= kNearX1 - 8;
+    }
+  }
+  g_assert_cmpint(near, ==, 1);
+  g_assert_cmpint(far_before, ==, 1);
+  g_assert_cmpint(far_after, ==, 1);
+  for (int side = 0; side < 2; side++) {
+    const double x = side == 0 ? kNearX0 : kNearX1;
+    const reldisp::Agreement a = reldisp::extremity_agreement(
+        v.views, side, x, x - kNear, 40.0, 160.0, 0.0);
+    g_assert_cmpfloat(a.correlation, >=, 0.65);
+    g_assert_cmpint(a.shift, ==, 0);
+  }
+  // The far bar alone: one run at its depth, across it.
+  Views far;
+  draw(far, 60, 200, kFar);
+  check.prepare(far.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  const std::vector<reldisp::DepthCheck::Run> alone =
+      check.runs(region(60, 260), 4);
+  g_assert_cmpuint(alone.size(), ==, 1);
+  g_assert_cmpfloat(std::fabs(alone[0].disparity - kFar), <=, 2.0);
+  g_assert_cmpfloat(alone[0].x1 - alone[0].x0, >=, 150.0);
+  // Nothing that moves: no run.
+  Views still;
+  draw(still, 60, 200, kFar);
+  still.views.motion[0] = reldisp::FramePair{still.before.data(),
+                                             kWidth,
+                                             still.before.data(),
+                                             kWidth,
+                                             kWidth,
+                                             kHeight};
+  still.views.motion[1] = still.views.motion[0];
+  check.prepare(still.views, thresholds,
+                reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  g_assert_true(check.runs(region(60, 260), 4).empty());
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -227,5 +300,6 @@ int main(int argc, char **argv) {
                   test_extremity_band_rows_that_move);
   g_test_add_func("/depth-check/extremity-band-rows-of-a-tape",
                   test_extremity_band_rows_of_a_tape);
+  g_test_add_func("/depth-check/runs-inside", test_runs_inside);
   return g_test_run();
 }

@@ -771,8 +771,10 @@ void test_near_edge_alone_paired() {
 // right than the left view's, as the threshold can place both ends of a
 // thin stripe's motion apart from the pictures (the crowd's tape).  Both
 // pairs read 7 and agree, yet the pictures at both extremities fit 3 px
-// away, at 10: neither stands.  Brightened where the left view's part is,
-// the same bar is measured at 10.
+// away, at 10: neither stands.  The bar may still be measured by its
+// depth (its strips and the pictures at its edges, as a nearer mover
+// inside a region is), at 10, never at 7.  Brightened where the left
+// view's part is, the same bar is measured at 10.
 void test_misplaced_together_refused() {
   const Fill bar_left{100, 200, 40, 160, 120, 1},
       bar_right{90, 190, 40, 160, 120, 1};
@@ -792,7 +794,10 @@ void test_misplaced_together_refused() {
     g_test_message("misplaced: pairs %.2f (valid %d) and %.2f (valid %d)",
                    o.leftmost_disparity, o.leftmost_valid,
                    o.rightmost_disparity, o.rightmost_valid);
-    g_assert_false(o.valid);
+    if (o.leftmost_valid)
+      g_assert_cmpfloat_with_epsilon(o.leftmost_disparity, 10.0, 0.5);
+    if (o.rightmost_valid)
+      g_assert_cmpfloat_with_epsilon(o.rightmost_disparity, 10.0, 0.5);
   }
   const ReldispResult placed = brightened(0);
   g_assert_cmpuint(placed.n_objects, ==, 1);
@@ -807,8 +812,10 @@ void test_misplaced_together_refused() {
 // at 12.1 px read 9.1).  Both pairs then read 6 and agree, yet the
 // pictures at the left extremity fit 4 px nearer, at A's 10, beyond the
 // 3 px first searched: that pair does not stand, and the object reads B's
-// 6 from its right-most pair alone.  Brightened where the left view's
-// part is, A's left edge reads 10 and B's right edge 6.
+// 6 from its right-most pair alone.  A may be measured by its depth
+// instead (its strips and the pictures at its edges), at 10 over its own
+// columns.  Brightened where the left view's part is, A's left edge reads
+// 10 and B's right edge 6.
 void test_agreeing_pair_placed_further_dropped() {
   const synthetic::Texture a_waves(31, 120, 60, 8), a_bright(31, 150, 60, 8);
   const synthetic::Texture b_waves(32, 120, 60, 8), b_bright(32, 150, 60, 8);
@@ -841,13 +848,23 @@ void test_agreeing_pair_placed_further_dropped() {
   };
   const ReldispResult late = brightened(4);
   print(late);
-  const std::vector<const ReldispObject *> found = valid_objects(late);
-  g_assert_cmpuint(found.size(), ==, 1);
-  g_assert_false(found[0]->leftmost_valid);
-  g_assert_true(found[0]->rightmost_valid);
-  g_assert_cmpfloat_with_epsilon(found[0]->raw_disparity, 6.0, 0.5);
-  // Its box reaches no further than the columns at its depth: B's.
-  g_assert_cmpfloat(found[0]->left.x0, >=, 160.0 - 8.0);
+  int b_found = 0;
+  for (const ReldispObject *o : valid_objects(late)) {
+    if (std::fabs(o->raw_disparity - 10.0) <= 0.5) {
+      // A by its depth, over A's columns.
+      g_assert_true(o->leftmost_valid && o->rightmost_valid);
+      g_assert_cmpfloat(o->left.x0, >=, 100.0 - 8.0);
+      g_assert_cmpfloat(o->left.x1, <=, 160.0 + 8.0);
+      continue;
+    }
+    b_found++;
+    g_assert_false(o->leftmost_valid);
+    g_assert_true(o->rightmost_valid);
+    g_assert_cmpfloat_with_epsilon(o->raw_disparity, 6.0, 0.5);
+    // Its box reaches no further than the columns at its depth: B's.
+    g_assert_cmpfloat(o->left.x0, >=, 160.0 - 8.0);
+  }
+  g_assert_cmpint(b_found, ==, 1);
   const ReldispResult on_time = brightened(0);
   print(on_time);
   bool seen[2] = {false, false};
