@@ -68,7 +68,7 @@ struct Tally {
   int off_1px = 0;
   int off_5px = 0;
   // Per figure: frames it was wholly in both views and not occluded, and
-  // of those the frames a valid object stood for it (stands_for).
+  // of those the frames a valid object measured it (measuring_object).
   int visible[RELDISP_SCENE_MAX_FIGURES] = {};
   int measured[RELDISP_SCENE_MAX_FIGURES] = {};
   // Of the other frames, why it was not: its own object had no valid
@@ -127,6 +127,25 @@ inline bool stands_for(const ReldispObject &o, const ReldispFigureTruth &f) {
   return std::fabs(o.raw_disparity - truth_disparity(o, f)) <= 1.0;
 }
 
+// The valid object that measures figure f: its own object (object_of)
+// where that reads its depth, else another valid object over its columns
+// (most of it the figure's) that does: a mover found inside a region at
+// its own depth, where the region's object, which covers more of the
+// figure, holds the figures behind it too.  Null when none does.
+inline const ReldispObject *measuring_object(const ReldispResult &r,
+                                             const ReldispFigureTruth &f) {
+  const ReldispObject *own = object_of(r, f);
+  if (own && own->valid && stands_for(*own, f)) return own;
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    const ReldispObject &o = r.objects[k];
+    const double overlap = columns_shared(f, o);
+    if (o.valid && overlap > 0.0 && overlap >= 0.6 * (o.left.x1 - o.left.x0) &&
+        stands_for(o, f))
+      return &o;
+  }
+  return nullptr;
+}
+
 // Why figure f, whose own object (object_of) is o or none, was not
 // measured.
 inline Tally::Unmeasured unmeasured_why(const ReldispResult &r,
@@ -172,12 +191,11 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
     const ReldispFigureTruth &f = t.figures[k];
     if (!f.within_both_views || f.occluded) continue;
     tally.visible[k]++;
-    const ReldispObject *o = object_of(r, f);
-    if (o && o->valid && stands_for(*o, f)) {
+    if (measuring_object(r, f)) {
       tally.measured[k]++;
       continue;
     }
-    tally.unmeasured[k][unmeasured_why(r, f, o)]++;
+    tally.unmeasured[k][unmeasured_why(r, f, object_of(r, f))]++;
   }
 }
 
