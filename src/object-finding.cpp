@@ -207,14 +207,17 @@ bool apart_from_pairs(const ReldispObject *own, int n, double disparity) {
 // walker with farther figures sticking out on both sides, or a region the
 // other view splits otherwise and nothing matched): the region's
 // extremities are the others', so its edges are no extremities, only
-// where the strips pass to its depth.  Where the pictures at both its
-// edges fit at one disparity, it is an object of its own (inner, with
-// evidence), its pairs at those edges, its boxes' other fields from o.
+// where the strips pass to its depth.  Where the pictures fit at an edge
+// clear of the borders (at both, at one disparity), it is an object of
+// its own (inner, with evidence), its pairs at those edges, its boxes'
+// other fields from o; an edge the pictures do not bear out is its box's
+// end, not a pair.
 bool measure_run(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
                  const reldisp::StereoViews &views,
                  const reldisp::DepthCheck::Run &run, const ReldispObject &o,
                  ReldispObject &inner, double &evidence) {
   double refined[2], correlation = 1.0;
+  bool found[2], at_border[2];
   double edges[2] = {run.x0, run.x1};
   const double outer[2] = {run.outer0, run.outer1};
   for (int side = 0; side < 2; side++) {
@@ -235,21 +238,33 @@ bool measure_run(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
       a = at;
       edges[side] = x;
     }
-    if (!std::isfinite(a.correlation)) return false;
+    // An edge at a border is where the picture ends, not the mover.
+    const double x = edges[side], other_x = x - run.disparity;
+    at_border[side] =
+        side == 0 ? std::min(x, other_x) <= f.params.border_margin
+                  : std::max(x, other_x) >= width - f.params.border_margin;
+    found[side] = std::isfinite(a.correlation) && !at_border[side];
+    if (!found[side]) continue;
     refined[side] = std::lround(run.disparity) - a.peak;
     correlation = std::min(correlation, a.correlation);
   }
-  if (std::fabs(refined[0] - refined[1]) > kInnerPairsAgree) return false;
+  if (!found[0] && !found[1]) return false;
+  if (found[0] && found[1] &&
+      std::fabs(refined[0] - refined[1]) > kInnerPairsAgree)
+    return false;
+  for (int side = 0; side < 2; side++)
+    if (!found[side]) refined[side] = refined[1 - side];
   inner = o;
   inner.left.x0 = edges[0];
   inner.left.x1 = edges[1];
   inner.right.x0 = edges[0] - refined[0];
   inner.right.x1 = edges[1] - refined[1];
-  inner.left.left_at_border = inner.left.right_at_border = 0;
-  inner.right.left_at_border = inner.right.right_at_border = 0;
+  inner.left.left_at_border = inner.right.left_at_border = at_border[0];
+  inner.left.right_at_border = inner.right.right_at_border = at_border[1];
   inner.leftmost_disparity = refined[0];
   inner.rightmost_disparity = refined[1];
-  inner.leftmost_valid = inner.rightmost_valid = 1;
+  inner.leftmost_valid = found[0];
+  inner.rightmost_valid = found[1];
   reldisp::measure_pairs(f.params, width, inner);
   evidence = m.quality * correlation;
   return true;

@@ -92,13 +92,15 @@ void test_crowd_pairs_within_a_pixel() {
 
 // Each figure wholly in view and unoccluded in 80 % of its frames is the
 // issue's target, not met yet (docs/limitations.md); this holds what is
-// met so far over 20 s at noise 1, 852 of the 1,268 figure-frames and the
-// nearest figure in 108 of its 169: a tape at a figure's head that stays a
+// met so far over 20 s at noise 1, 912 of the 1,268 figure-frames and the
+// nearest figure in 150 of its 169: a tape at a figure's head that stays a
 // band (and the head's top no part of it), the rows it crosses left out
 // at an extremity, and a near figure that passes in front of a far one
 // keeping its own depth brought them from 615 and 19 to 746 and 72 (748
 // and 72 counted as now); movers found by their depth inside a region of
-// figures behind them (their edges no extremities) to 852 and 108.  A
+// figures behind them (their edges no extremities) to 852 and 108, and
+// with one edge the pictures bear out where the other is not, to 912 and
+// 150.  A
 // figure counts as measured where a valid object over its columns reads
 // its depth (pair_check::measuring_object).
 void test_crowd_figures_measured() {
@@ -111,9 +113,9 @@ void test_crowd_figures_measured() {
     measured += tally.measured[k];
     visible += tally.visible[k];
   }
-  g_assert_cmpint(100 * measured, >=, 63 * visible);
+  g_assert_cmpint(100 * measured, >=, 68 * visible);
   // The nearest figure, which hides the others most.
-  g_assert_cmpint(100 * tally.measured[0], >=, 55 * tally.visible[0]);
+  g_assert_cmpint(100 * tally.measured[0], >=, 80 * tally.visible[0]);
 }
 
 // At the test source's default noise (2): the far figure's arm tip,
