@@ -289,6 +289,9 @@ int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
                       const ReldispObject *own, int n_own, ReldispObject *out,
                       double *evidence, int room) {
   int added = 0;
+  // A frame whose brightness changed too much to compensate has no pairs.
+  if (own[0].left.brightness_change || own[0].right.brightness_change)
+    return added;
   for (const reldisp::DepthCheck::Run &run :
        f.depth_check.runs(m.left, kInnerLeastStrips)) {
     if (added >= room) break;
