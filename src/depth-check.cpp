@@ -330,8 +330,8 @@ std::vector<DepthCheck::Run> DepthCheck::runs(const ReldispRegion &g,
   const int n = (box.x1 - box.x0) / kStripColumns;
   const int row_step = cut_row_step(box);
   // Each strip's disparity where one fits clearly better than any other
-  // beyond the agreement (reduced px), NaN where none does.
-  // Whether it moves at all.
+  // beyond the agreement (reduced px), NaN where none does, and whether
+  // it moves at all.
   std::vector<double> best(n, NAN);
   std::vector<char> moving(n, 0);
   for (int s = 0; s < n; s++) {

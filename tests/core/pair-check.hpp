@@ -138,10 +138,7 @@ inline const ReldispObject *measuring_object(const ReldispResult &r,
   if (own && own->valid && stands_for(*own, f)) return own;
   for (uint32_t k = 0; k < r.n_objects; k++) {
     const ReldispObject &o = r.objects[k];
-    const double overlap = columns_shared(f, o);
-    if (o.valid && overlap > 0.0 && overlap >= 0.6 * (o.left.x1 - o.left.x0) &&
-        stands_for(o, f))
-      return &o;
+    if (o.valid && mostly_figure(f, o) && stands_for(o, f)) return &o;
   }
   return nullptr;
 }

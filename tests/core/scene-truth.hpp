@@ -78,6 +78,13 @@ inline double columns_shared(const ReldispFigureTruth &f,
          std::max(f.leftmost_x[RELDISP_CAMERA_LEFT], o.left.x0);
 }
 
+// Whether most of the object's left-view box is figure f's columns (not
+// another figure's).
+inline bool mostly_figure(const ReldispFigureTruth &f, const ReldispObject &o) {
+  const double overlap = columns_shared(f, o);
+  return overlap > 0.0 && overlap >= 0.6 * (o.left.x1 - o.left.x0);
+}
+
 // The object whose left-view box covers most of the figure's columns, or
 // null.
 inline const ReldispObject *object_of(const ReldispResult &r,
@@ -86,9 +93,8 @@ inline const ReldispObject *object_of(const ReldispResult &r,
   double best_overlap = 0.0;
   for (uint32_t k = 0; k < r.n_objects; k++) {
     const ReldispObject &o = r.objects[k];
+    if (!mostly_figure(f, o)) continue;
     const double overlap = columns_shared(f, o);
-    // Most of the object must be this figure, not the other one.
-    if (overlap < 0.6 * (o.left.x1 - o.left.x0)) continue;
     if (overlap > best_overlap) {
       best_overlap = overlap;
       best = &o;
