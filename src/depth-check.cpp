@@ -29,6 +29,18 @@ constexpr int kReducedWidth = 320;
 // core/timing/skew-estimated with 64 rows).
 constexpr int kStripColumns = 4;
 constexpr int kMostCutRows = 16;
+// Finding the movers inside a region samples a strip with too few moving
+// samples again over at most kMostSparseRows rows: a far figure moving
+// across a plain wall shows its outline only, and a tall region left its
+// strips two or three moving samples each (the crowd's third figure,
+// behind the barrier tape, measured in 77 % of its frames, 83 % with 64
+// rows).  Strips that tell at the cut's rows are not sampled again: the
+// nearest figure's shirt stripes fit at more depths over more rows.  Only
+// where the cut samples one row in kLeastResampledStep or fewer: in `two`
+// the far figure's pieces, 60 rows high, became movers of their own and
+// its track id held in 228 of 257 frames instead of 252.
+constexpr int kMostSparseRows = 64;
+constexpr int kLeastResampledStep = 4;
 // What pairing a moving pixel with a still one costs beyond the pictures'
 // difference (grey levels): a mover's pixels pair with moving pixels.
 constexpr int kStillPenalty = 20;
@@ -226,6 +238,10 @@ int DepthCheck::cut_row_step(const Box &box) {
   return std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
 }
 
+int DepthCheck::sparse_strip_row_step(const Box &box) {
+  return std::max(1, (box.y1 - box.y0 + kMostSparseRows - 1) / kMostSparseRows);
+}
+
 bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
                              double disparity) {
   if (!ready()) return false;
@@ -329,6 +345,7 @@ std::vector<DepthCheck::Run> DepthCheck::runs(const ReldispRegion &g,
   if (!search_window(min_d_, max_d_, k0, k1)) return found;
   const int n = (box.x1 - box.x0) / kStripColumns;
   const int row_step = cut_row_step(box);
+  const int sparse_row_step = sparse_strip_row_step(box);
   // Each strip's disparity where one fits clearly better than any other
   // beyond the agreement (reduced px), NaN where none does, and whether
   // it moves at all.
@@ -336,8 +353,14 @@ std::vector<DepthCheck::Run> DepthCheck::runs(const ReldispRegion &g,
   std::vector<char> moving(n, 0);
   for (int s = 0; s < n; s++) {
     const int a = box.x0 + s * kStripColumns;
+    // A mover seen by its outline alone (a figure's thin edges on a plain
+    // background) leaves too few moving samples on the cut's rows; on
+    // more of them it tells.
     if (strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1, row_step) <
-        kLeastSamples)
+            kLeastSamples &&
+        (row_step < kLeastResampledStep ||
+         strip_costs(RELDISP_CAMERA_LEFT, a, box, k0, k1, sparse_row_step) <
+             kLeastSamples))
       continue;
     moving[s] = 1;
     const auto least = std::min_element(costs_.begin(), costs_.end());

@@ -84,6 +84,8 @@ class DepthCheck {
   // Every how many rows divide and reach sample a strip, so that a tall
   // box costs no more rows than a short one (depth-check.cpp).
   static int cut_row_step(const Box &box);
+  // The same for runs' strips with too few moving samples at the cut's.
+  static int sparse_strip_row_step(const Box &box);
   // The costs (costs_[i] for disparity k0 + i, reduced px) of camera's
   // strip of reduced columns [a, a + kStripColumns) over every row_step-th
   // row of box against the other view; returns the moving samples they

@@ -185,6 +185,9 @@ constexpr double kInnerEdgeAgreement = 0.65;
 constexpr double kInnerPairsAgree = 1.0;
 // A region matched with nothing is no evidence of one thing in both views.
 constexpr double kUnmatchedQuality = 0.5;
+// How near an end of an object's box a mover found inside it reaches to
+// be the object's own mover (px, a strip at 640x480).
+constexpr double kInnerEndReach = 8.0;
 
 // Whether a disparity is another mover's than every valid pair of the
 // n objects at own: apart by more than one mover's depth.
@@ -280,14 +283,27 @@ bool settled(const ReldispObject &o, double evidence,
          m.right_count == 1;
 }
 
+// Whether a mover found inside an object's box reaches one of its ends
+// (within a strip): the object's own mover, at the edge its pair could
+// not be taken at.
+bool reaches_end(const ReldispObject &inner, const ReldispObject &o) {
+  return inner.left.x0 <= o.left.x0 + kInnerEndReach ||
+         inner.left.x1 >= o.left.x1 - kInnerEndReach;
+}
+
 // The movers inside m's left region at depths other than the pairs of
-// the n_own objects made of m (at own), each an object of its own with
-// the first one's boxes, into out (room for room of them, with their
-// evidence); returns how many.
+// the n_own objects made of m (at own, with their evidence at
+// own_evidence, or null where they are not reported), each an object of
+// its own with the first one's boxes, into out (room for room of them,
+// with their evidence); returns how many.  One that reaches an end of an
+// own object without a valid pair is that object's mover (a walker cut
+// by the border, whose pair at its other edge the pictures did not
+// confirm): it takes that object's place, keeping its regions, so that
+// the mover keeps its track.
 int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
                       int width, const reldisp::StereoViews &views,
-                      const ReldispObject *own, int n_own, ReldispObject *out,
-                      double *evidence, int room) {
+                      ReldispObject *own, double *own_evidence, int n_own,
+                      ReldispObject *out, double *evidence, int room) {
   int added = 0;
   // A frame whose brightness changed too much to compensate has no pairs.
   if (own[0].left.brightness_change || own[0].right.brightness_change)
@@ -295,10 +311,26 @@ int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
   for (const reldisp::DepthCheck::Run &run :
        f.depth_check.runs(m.left, kInnerLeastStrips)) {
     if (added >= room) break;
-    if (apart_from_pairs(own, n_own, run.disparity) &&
-        measure_run(f, m, width, views, run, own[0], out[added],
-                    evidence[added]))
+    if (!apart_from_pairs(own, n_own, run.disparity) ||
+        !measure_run(f, m, width, views, run, own[0], out[added],
+                     evidence[added]))
+      continue;
+    int replaced = -1;
+    for (int k = 0; k < n_own && own_evidence && replaced < 0; k++)
+      if (!own[k].valid && reaches_end(out[added], own[k]) &&
+          reldisp::confidence_of(out[added], evidence[added]) >=
+              f.params.min_confidence)
+        replaced = k;
+    if (replaced < 0) {
       added++;
+      continue;
+    }
+    ReldispObject &o = own[replaced];
+    const int left_region = o.left_region, right_region = o.right_region;
+    o = out[added];
+    o.left_region = left_region;
+    o.right_region = right_region;
+    own_evidence[replaced] = evidence[added];
   }
   return added;
 }
@@ -430,7 +462,7 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
       }
       if (together && !settled(o, evidence[first], m)) {
         const int added = add_movers_inside(
-            f, m, width, *together, result->objects + first,
+            f, m, width, *together, result->objects + first, evidence + first,
             static_cast<int>(n - first), result->objects + n, evidence + n,
             static_cast<int>(RELDISP_MAX_OBJECTS - n));
         for (int k = 0; k < added; k++)
@@ -457,9 +489,10 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
         fill_object(p, width, region_motion(result->cameras[0], alone.left),
                     region_motion(result->cameras[1], alone.left), nothing);
         nothing.leftmost_valid = nothing.rightmost_valid = 0;
-        const int added = add_movers_inside(
-            f, alone, width, *together, &nothing, 1, result->objects + n,
-            evidence + n, static_cast<int>(RELDISP_MAX_OBJECTS - n));
+        const int added =
+            add_movers_inside(f, alone, width, *together, &nothing, nullptr, 1,
+                              result->objects + n, evidence + n,
+                              static_cast<int>(RELDISP_MAX_OBJECTS - n));
         for (int k = 0; k < added; k++, n++) {
           result->objects[n].left_region = i;
           result->objects[n].right_region = -1;

@@ -41,6 +41,7 @@ core_suites = {
     'refutes-only-other-depths', 'each-frame-read-anew',
     'no-evidence-refutes-nothing', 'extremity-band-rows-that-move',
     'extremity-band-rows-of-a-tape', 'runs-inside',
+    'runs-short-mover-in-tall-region',
   ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',

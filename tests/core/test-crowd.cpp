@@ -23,6 +23,8 @@ constexpr double kPlayedSeconds = 10.0;
 // Some seconds of a scenario, tallied, the tally printed.
 // The crowd's figures (test_truth).
 constexpr int kCrowdFigures = 6;
+// The crowd's last figure stands far off, waving an arm.
+constexpr int kWavingFigure = kCrowdFigures - 1;
 
 pair_check::Tally play_reported(ReldispScenario s,
                                 double seconds = kPlayedSeconds,
@@ -90,19 +92,18 @@ void test_crowd_pairs_within_a_pixel() {
   g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
 }
 
-// Each figure wholly in view and unoccluded in 80 % of its frames is the
-// issue's target, not met yet (docs/limitations.md); this holds what is
-// met so far over 20 s at noise 1, 912 of the 1,268 figure-frames and the
-// nearest figure in 150 of its 169: a tape at a figure's head that stays a
-// band (and the head's top no part of it), the rows it crosses left out
-// at an extremity, and a near figure that passes in front of a far one
-// keeping its own depth brought them from 615 and 19 to 746 and 72 (748
-// and 72 counted as now); movers found by their depth inside a region of
-// figures behind them (their edges no extremities) to 852 and 108, and
-// with one edge the pictures bear out where the other is not, to 912 and
-// 150.  A
-// figure counts as measured where a valid object over its columns reads
-// its depth (pair_check::measuring_object).
+// Each figure wholly in view and unoccluded is measured in 80 % of its
+// frames: the target, met by all but the far one waving an arm
+// 6 px thick that moves at most 2 px a frame (docs/limitations.md), whose
+// floor holds what is met.  Over 20 s at noise 1: a tape at a figure's head
+// that stays a band, the rows it crosses left out at an extremity, and a
+// near figure in front of a far one keeping its own depth brought the
+// figure-frames measured from 615 of 1,268 to 748; movers found by their
+// depth inside a region to 852, with one edge the pictures bear out to
+// 912, and outlines sampled over more rows where a region's strips had too
+// few moving samples to 923 (the third figure, behind the tape, from 267 of
+// its 349 frames to 288).  A figure counts as measured where a valid object
+// over its columns reads its depth (pair_check::measuring_object).
 void test_crowd_figures_measured() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
   int measured = 0, visible = 0;
@@ -113,9 +114,11 @@ void test_crowd_figures_measured() {
     measured += tally.measured[k];
     visible += tally.visible[k];
   }
-  g_assert_cmpint(100 * measured, >=, 68 * visible);
-  // The nearest figure, which hides the others most.
-  g_assert_cmpint(100 * tally.measured[0], >=, 80 * tally.visible[0]);
+  g_assert_cmpint(100 * measured, >=, 72 * visible);
+  for (int k = 0; k < kWavingFigure; k++)
+    g_assert_cmpint(100 * tally.measured[k], >=, 80 * tally.visible[k]);
+  g_assert_cmpint(100 * tally.measured[kWavingFigure], >=,
+                  20 * tally.visible[kWavingFigure]);
 }
 
 // At the test source's default noise (2): the far figure's arm tip,

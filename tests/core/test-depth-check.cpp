@@ -286,6 +286,43 @@ void test_runs_inside() {
   g_assert_true(check.runs(region(60, 260), 4).empty());
 }
 
+// A short near mover (a hand, 24 rows) between two far ones that span
+// the region's 200 rows: on the rows a region's strips are first sampled
+// at, its strips have too few moving samples to tell; sampled again over
+// more rows, they find it at its own depth.
+void test_runs_short_mover_in_tall_region() {
+  constexpr int kFar = 6, kNear = 20, kNearX0 = 130, kNearX1 = 190;
+  constexpr int kHandY0 = 90, kHandY1 = 114;
+  Views v;
+  draw(v, 60, 60, kFar, 0, kHeight);
+  const auto put = [&v](int x0, int x1, int y0, int y1, int d, int seed) {
+    for (int y = y0; y < y1; y++)
+      for (int x = x0; x < x1; x++) {
+        const uint8_t value = texture(x, y, seed);
+        v.left[static_cast<size_t>(y) * kWidth + x] = value;
+        v.right[static_cast<size_t>(y) * kWidth + x - d] = value;
+      }
+  };
+  put(200, 260, 0, kHeight, kFar, 4);
+  put(kNearX0, kNearX1, kHandY0, kHandY1, kNear, 3);
+  reldisp::DepthCheck check;
+  const double thresholds[2] = {4.0, 4.0};
+  check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  ReldispRegion tall = region(60, 260);
+  tall.y0 = 0;
+  tall.y1 = kHeight;
+  int near = 0;
+  for (const reldisp::DepthCheck::Run &run : check.runs(tall, 4)) {
+    g_test_message("run %.0f-%.0f at %.1f px, %d strips", run.x0, run.x1,
+                   run.disparity, run.strips);
+    if (std::fabs(run.disparity - kNear) > 2.0) continue;
+    near++;
+    g_assert_cmpfloat(std::fabs(run.x0 - kNearX0), <=, 8.0);
+    g_assert_cmpfloat(std::fabs(run.x1 - kNearX1), <=, 8.0);
+  }
+  g_assert_cmpint(near, ==, 1);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -301,5 +338,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/depth-check/extremity-band-rows-of-a-tape",
                   test_extremity_band_rows_of_a_tape);
   g_test_add_func("/depth-check/runs-inside", test_runs_inside);
+  g_test_add_func("/depth-check/runs-short-mover-in-tall-region",
+                  test_runs_short_mover_in_tall_region);
   return g_test_run();
 }
