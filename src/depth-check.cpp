@@ -234,12 +234,8 @@ bool DepthCheck::ready() const {
   return views_ && width_ >= kStripColumns && height_ >= 1;
 }
 
-int DepthCheck::cut_row_step(const Box &box) {
-  return std::max(1, (box.y1 - box.y0 + kMostCutRows - 1) / kMostCutRows);
-}
-
-int DepthCheck::sparse_strip_row_step(const Box &box) {
-  return std::max(1, (box.y1 - box.y0 + kMostSparseRows - 1) / kMostSparseRows);
+int DepthCheck::row_step(const Box &box, int most_rows) {
+  return std::max(1, (box.y1 - box.y0 + most_rows - 1) / most_rows);
 }
 
 bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
@@ -281,7 +277,7 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   // Each strip's side: +1 the left mover's disparity fits clearly better,
   // -1 the right mover's, 0 neither.
   const int n = (box.x1 - box.x0) / kStripColumns;
-  const int row_step = cut_row_step(box);
+  const int row_step = DepthCheck::row_step(box, kMostCutRows);
   std::vector<int> sides(n, 0);
   for (int s = 0; s < n; s++) {
     const int a = box.x0 + s * kStripColumns;
@@ -309,7 +305,7 @@ double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {
   int k0, k1;
   if (!search_window(min_d_, max_d_, k0, k1)) return NAN;
   const int n = (box.x1 - box.x0) / kStripColumns;
-  const int row_step = cut_row_step(box);
+  const int row_step = DepthCheck::row_step(box, kMostCutRows);
   // Each strip, counted from the extremity inward: +1 it fits the pair's
   // disparity best, -1 another one clearly better, 0 neither or too few
   // moving samples.
@@ -344,8 +340,8 @@ std::vector<DepthCheck::Run> DepthCheck::runs(const ReldispRegion &g,
   int k0, k1;
   if (!search_window(min_d_, max_d_, k0, k1)) return found;
   const int n = (box.x1 - box.x0) / kStripColumns;
-  const int row_step = cut_row_step(box);
-  const int sparse_row_step = sparse_strip_row_step(box);
+  const int row_step = DepthCheck::row_step(box, kMostCutRows);
+  const int sparse_row_step = DepthCheck::row_step(box, kMostSparseRows);
   // Each strip's disparity where one fits clearly better than any other
   // beyond the agreement (reduced px), NaN where none does, and whether
   // it moves at all.

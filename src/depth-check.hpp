@@ -81,11 +81,11 @@ class DepthCheck {
   Box reduced_box(const ReldispRegion &g) const;
   // Whether a frame's views are prepared and wide enough for a strip.
   bool ready() const;
-  // Every how many rows divide and reach sample a strip, so that a tall
-  // box costs no more rows than a short one (depth-check.cpp).
-  static int cut_row_step(const Box &box);
-  // The same for runs' strips with too few moving samples at the cut's.
-  static int sparse_strip_row_step(const Box &box);
+  // Every how many rows a strip of box is sampled so that at most
+  // most_rows are: a tall box costs no more rows than a short one
+  // (depth-check.cpp: kMostCutRows for divide, reach and runs,
+  // kMostSparseRows for runs' strips with too few moving samples).
+  static int row_step(const Box &box, int most_rows);
   // The costs (costs_[i] for disparity k0 + i, reduced px) of camera's
   // strip of reduced columns [a, a + kStripColumns) over every row_step-th
   // row of box against the other view; returns the moving samples they

@@ -283,6 +283,12 @@ bool settled(const ReldispObject &o, double evidence,
          m.right_count == 1;
 }
 
+// Whether a valid object is confident enough to report (min_confidence).
+bool confident(const ReldispParams &p, const ReldispObject &o,
+               double evidence) {
+  return o.valid && reldisp::confidence_of(o, evidence) >= p.min_confidence;
+}
+
 // Whether a mover found inside an object's box reaches one of its ends
 // (within a strip): the object's own mover, at the edge its pair could
 // not be taken at.
@@ -318,8 +324,7 @@ int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
     int replaced = -1;
     for (int k = 0; k < n_own && own_evidence && replaced < 0; k++)
       if (!own[k].valid && reaches_end(out[added], own[k]) &&
-          reldisp::confidence_of(out[added], evidence[added]) >=
-              f.params.min_confidence)
+          confident(f.params, out[added], evidence[added]))
         replaced = k;
     if (replaced < 0) {
       added++;
@@ -382,8 +387,7 @@ void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
 // still listed, with its boxes and raw pair disparities, but not valid.
 void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
                           ReldispObject &o) {
-  if (!o.valid || reldisp::confidence_of(o, evidence) >= p.min_confidence)
-    return;
+  if (!o.valid || confident(p, o, evidence)) return;
   o.leftmost_valid = o.rightmost_valid = 0;
   reldisp::measure_pairs(p, width, o);
 }

@@ -62,6 +62,17 @@ void draw(Views &v, int x0, int width, int disparity, int y0 = 40,
   v.views = reldisp::StereoViews{l, r, {ml, mr}};
 }
 
+// Another textured bar drawn into v's views over left columns [x0, x1)
+// and rows [y0, y1) at disparity d, in front of what draw() drew.
+void put_bar(Views &v, int x0, int x1, int y0, int y1, int d, int seed) {
+  for (int y = y0; y < y1; y++)
+    for (int x = x0; x < x1; x++) {
+      const uint8_t value = texture(x, y, seed);
+      v.left[static_cast<size_t>(y) * kWidth + x] = value;
+      v.right[static_cast<size_t>(y) * kWidth + x - d] = value;
+    }
+}
+
 ReldispRegion region(double x0, double x1) {
   ReldispRegion g = {};
   g.x0 = x0;
@@ -222,12 +233,7 @@ void test_runs_inside() {
   constexpr int kFar = 6, kNear = 20, kNearX0 = 130, kNearX1 = 190;
   Views v;
   draw(v, 60, 200, kFar);
-  for (int y = 40; y < 160; y++)
-    for (int x = kNearX0; x < kNearX1; x++) {
-      const uint8_t value = texture(x, y, 3);
-      v.left[static_cast<size_t>(y) * kWidth + x] = value;
-      v.right[static_cast<size_t>(y) * kWidth + x - kNear] = value;
-    }
+  put_bar(v, kNearX0, kNearX1, 40, 160, kNear, 3);
   reldisp::DepthCheck check;
   const double thresholds[2] = {4.0, 4.0};
   check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
@@ -295,16 +301,8 @@ void test_runs_short_mover_in_tall_region() {
   constexpr int kHandY0 = 90, kHandY1 = 114;
   Views v;
   draw(v, 60, 60, kFar, 0, kHeight);
-  const auto put = [&v](int x0, int x1, int y0, int y1, int d, int seed) {
-    for (int y = y0; y < y1; y++)
-      for (int x = x0; x < x1; x++) {
-        const uint8_t value = texture(x, y, seed);
-        v.left[static_cast<size_t>(y) * kWidth + x] = value;
-        v.right[static_cast<size_t>(y) * kWidth + x - d] = value;
-      }
-  };
-  put(200, 260, 0, kHeight, kFar, 4);
-  put(kNearX0, kNearX1, kHandY0, kHandY1, kNear, 3);
+  put_bar(v, 200, 260, 0, kHeight, kFar, 4);
+  put_bar(v, kNearX0, kNearX1, kHandY0, kHandY1, kNear, 3);
   reldisp::DepthCheck check;
   const double thresholds[2] = {4.0, 4.0};
   check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
