@@ -64,10 +64,12 @@ constexpr double kAgreeFraction = 0.15;
 // that tell nothing.
 constexpr int kRunGap = 4;
 
-// A cached sample: the frame it was read in above kSampleBits, whether it
-// moves (bit 8) and its luma (bits 0-7).
-constexpr int kSampleBits = 9;
-constexpr uint32_t kFramesCached = 1u << (32 - kSampleBits);
+// A sample as kept: whether it moves (bit 8) and its luma (bits 0-7).
+constexpr uint16_t kMovingBit = 1u << 8;
+// Samples are read a run of this many reduced columns of a row at a time:
+// a strip's window in the other view covers the disparity range, and a
+// run read together costs about what one read alone does.
+constexpr int kChunkColumns = 16;
 
 double agreement(double d) {
   return std::max(kAgreePixels, kAgreeFraction * std::fabs(d));
@@ -112,46 +114,61 @@ void DepthCheck::prepare(const StereoViews &views,
   min_d_ = static_cast<int>(std::floor(search.min_disparity / f));
   max_d_ = static_cast<int>(std::ceil(search.max_disparity / f));
   row_offset_ = static_cast<int>(std::lround(search.vertical_offset / f));
-  // A new frame: every cached sample is stale.  The cache is cleared only
-  // when its size changes or the frame count wraps, not each frame.
+  // A new frame: every sample read is stale.  The chunks' frames are
+  // cleared only when the size changes or the frame count wraps, not each
+  // frame.
+  chunks_per_row_ = (width_ + kChunkColumns - 1) / kChunkColumns;
   const size_t size = static_cast<size_t>(width_) * height_;
-  if (++frame_ >= kFramesCached || cache_[0].size() != size) {
+  const size_t chunks = static_cast<size_t>(chunks_per_row_) * height_;
+  if (++frame_ == 0 || chunk_frame_[0].size() != chunks) {
     frame_ = 1;
-    for (std::vector<uint32_t> &c : cache_) c.assign(size, 0u);
+    for (int c = 0; c < 2; c++) {
+      chunk_frame_[c].assign(chunks, 0u);
+      samples_[c].assign(size, 0u);
+    }
   }
 }
 
 // The strips' windows in the other view overlap: each sample is read once
-// a frame.
-DepthCheck::Sample DepthCheck::sample(int camera, int x, int y) {
-  uint32_t &cached = cache_[camera][static_cast<size_t>(y) * width_ + x];
-  if (cached >> kSampleBits != frame_) {
-    const Sample s = read_sample(camera, x, y);
-    cached = frame_ << kSampleBits | static_cast<uint32_t>(s.moving) << 8 |
-             static_cast<uint32_t>(s.luma);
+// a frame, with the rest of its chunk.
+const uint16_t *DepthCheck::sample_row(int camera, int y, int x0, int x1) {
+  uint32_t *frames =
+      chunk_frame_[camera].data() + static_cast<size_t>(y) * chunks_per_row_;
+  for (int c = x0 / kChunkColumns; x0 < x1 && c * kChunkColumns < x1; c++) {
+    if (frames[c] == frame_) continue;
+    read_chunk(camera, y, c);
+    frames[c] = frame_;
   }
-  return Sample{static_cast<int>(cached & 0xff), ((cached >> 8) & 1) != 0};
+  return samples_[camera].data() + static_cast<size_t>(y) * width_;
 }
 
-// The 2x2 pixels at the middle of the reduced pixel: enough to average
-// the noise a little, and reading a few pixels instead of all of them.
-DepthCheck::Sample DepthCheck::read_sample(int camera, int x, int y) const {
+// Each sample is the 2x2 pixels at the middle of its reduced pixel:
+// enough to average the noise a little, and reading a few pixels instead
+// of all of them.
+void DepthCheck::read_chunk(int camera, int y, int chunk) {
   const ReldispPlane &plane = camera == 0 ? views_->left : views_->right;
   const FramePair &pair = views_->motion[camera];
-  const int px = x * scale_ + scale_ / 2 - 1;
   const int py = y * scale_ + scale_ / 2 - 1;
-  int luma = 0, difference = 0;
+  const uint8_t *picture[2], *cur[2], *ref[2];
   for (int dy = 0; dy < 2; dy++) {
-    const uint8_t *picture =
-        plane.data + static_cast<ptrdiff_t>(py + dy) * plane.stride + px;
-    const uint8_t *cur = pair.cur_row(py + dy) + px;
-    const uint8_t *ref = pair.ref_row(py + dy) + px;
-    for (int dx = 0; dx < 2; dx++) {
-      luma += picture[dx];
-      difference += std::abs(cur[dx] - ref[dx]);
-    }
+    picture[dy] = plane.data + static_cast<ptrdiff_t>(py + dy) * plane.stride;
+    cur[dy] = pair.cur_row(py + dy);
+    ref[dy] = pair.ref_row(py + dy);
   }
-  return Sample{luma / 4, difference >= 4.0 * thresholds_[camera]};
+  const double moving_difference = 4.0 * thresholds_[camera];
+  uint16_t *out = samples_[camera].data() + static_cast<size_t>(y) * width_;
+  const int x_end = std::min(width_, (chunk + 1) * kChunkColumns);
+  for (int x = chunk * kChunkColumns; x < x_end; x++) {
+    const int px = x * scale_ + scale_ / 2 - 1;
+    int luma = 0, difference = 0;
+    for (int dy = 0; dy < 2; dy++)
+      for (int dx = 0; dx < 2; dx++) {
+        luma += picture[dy][px + dx];
+        difference += std::abs(cur[dy][px + dx] - ref[dy][px + dx]);
+      }
+    out[x] = static_cast<uint16_t>(
+        luma / 4 | (difference >= moving_difference ? kMovingBit : 0));
+  }
 }
 
 DepthCheck::Box DepthCheck::reduced_box(const ReldispRegion &g) const {
@@ -182,30 +199,37 @@ int DepthCheck::strip_costs(int camera, int a, const Box &box, int k0, int k1,
   for (int y = box.y0; y < box.y1; y += row_step) {
     const int oy = y + row_shift;
     if (oy < 0 || oy >= height_) continue;
-    bool loaded = false;
+    const uint16_t *own_row = sample_row(camera, y, a, a + kStripColumns);
+    const uint16_t *other_row = nullptr;
     for (int x = a; x < a + kStripColumns; x++) {
-      const Sample own = sample(camera, x, y);
-      if (!own.moving) continue;
-      if (!loaded) {
-        for (int w = 0; w < window; w++) {
-          const int ox = first + w;
-          if (ox < 0 || ox >= width_) {
-            other_luma_[w] = own.luma;
-            other_mismatch_[w] = kOutsideCost;
-            continue;
-          }
-          const Sample o = sample(other, ox, oy);
-          other_luma_[w] = o.luma;
-          other_mismatch_[w] = o.moving ? 0 : kStillPenalty;
+      if (!(own_row[x] & kMovingBit)) continue;
+      const int own_luma = own_row[x] & 0xff;
+      if (!other_row) {
+        // The window's samples inside the other picture are [inside0,
+        // inside1); the loops apart so that the middle one vectorises.
+        const int inside0 = std::clamp(-first, 0, window);
+        const int inside1 = std::clamp(width_ - first, inside0, window);
+        other_row = sample_row(other, oy, first + inside0, first + inside1);
+        for (int w = 0; w < inside0; w++) {
+          other_luma_[w] = own_luma;
+          other_mismatch_[w] = kOutsideCost;
         }
-        loaded = true;
+        for (int w = inside0; w < inside1; w++) {
+          const uint16_t o = other_row[first + w];
+          other_luma_[w] = o & 0xff;
+          other_mismatch_[w] = o & kMovingBit ? 0 : kStillPenalty;
+        }
+        for (int w = inside1; w < window; w++) {
+          other_luma_[w] = own_luma;
+          other_mismatch_[w] = kOutsideCost;
+        }
       }
       samples++;
       // Cost i is disparity k0 + i; the left view reads the window from
       // its right end (the largest disparity first).
       for (int i = 0; i < n_d; i++) {
         const int w = camera == 0 ? (x - a) + (k1 - k0 - i) : (x - a) + i;
-        costs_[i] += static_cast<uint32_t>(std::abs(own.luma - other_luma_[w]) +
+        costs_[i] += static_cast<uint32_t>(std::abs(own_luma - other_luma_[w]) +
                                            other_mismatch_[w]);
       }
     }

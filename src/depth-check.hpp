@@ -66,14 +66,11 @@ class DepthCheck {
   std::vector<Run> runs(const ReldispRegion &region, int least_strips);
 
  private:
-  // A coarse sample of camera's picture at reduced (x, y): the mean of a
-  // few pixels, and whether they move.
-  struct Sample {
-    int luma;
-    bool moving;
-  };
-  Sample sample(int camera, int x, int y);
-  Sample read_sample(int camera, int x, int y) const;
+  // Camera's coarse samples of reduced row y, read this frame at least
+  // over columns [x0, x1): each the mean of a few pixels (bits 0-7) and
+  // whether they move (bit 8).  Indexed by column.
+  const uint16_t *sample_row(int camera, int y, int x0, int x1);
+  void read_chunk(int camera, int y, int chunk);
   // A region's box in reduced px, inside the picture.
   struct Box {
     int x0, x1, y0, y1;
@@ -103,8 +100,11 @@ class DepthCheck {
   int width_ = 0, height_ = 0;  // reduced
   int row_offset_ = 0;  // reduced rows: right row = left row - row_offset_
   int min_d_ = 0, max_d_ = 0;  // reduced px
-  // Per camera, the samples read this frame (depth-check.cpp).
-  std::vector<uint32_t> cache_[2];
+  // Per camera, the samples, and for each row's chunks of them the frame
+  // they were read in (depth-check.cpp).
+  std::vector<uint16_t> samples_[2];
+  std::vector<uint32_t> chunk_frame_[2];
+  int chunks_per_row_ = 0;
   uint32_t frame_ = 0;
   std::vector<int> other_luma_;
   std::vector<int> other_mismatch_;
