@@ -262,6 +262,18 @@ int DepthCheck::row_step(const Box &box, int most_rows) {
   return std::max(1, (box.y1 - box.y0 + most_rows - 1) / most_rows);
 }
 
+template <typename Telling>
+void DepthCheck::each_inward_strip(int camera, int side, const Box &box, int k0,
+                                   int k1, Telling &&telling) {
+  for (int s = 0; s < kInwardStrips; s++) {
+    const int a = side == 0 ? box.x0 + s * kStripColumns
+                            : box.x1 - (s + 1) * kStripColumns;
+    if (a < box.x0 || a + kStripColumns > box.x1) return;
+    if (strip_costs(camera, a, box, k0, k1, 1) < kLeastSamples) continue;
+    if (telling()) return;
+  }
+}
+
 bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
                              double disparity) {
   if (!ready()) return false;
@@ -274,18 +286,58 @@ bool DepthCheck::contradicts(int camera, int side, const ReldispRegion &g,
   int k0, k1;
   if (!search_window(min_d_, max_d_, k0, k1)) return false;
   int refuting = 0;
-  for (int s = 0; s < kInwardStrips; s++) {
-    const int a = side == 0 ? box.x0 + s * kStripColumns
-                            : box.x1 - (s + 1) * kStripColumns;
-    if (a < box.x0 || a + kStripColumns > box.x1) break;
-    if (strip_costs(camera, a, box, k0, k1, 1) < kLeastSamples) continue;
+  bool kept = false;
+  each_inward_strip(camera, side, box, k0, k1, [&] {
     const uint32_t at = least_cost(k0, d, allowed, true);
     const uint32_t elsewhere = least_cost(k0, d, allowed, false);
     // One strip that shows the mover at this depth is enough to keep it.
-    if (at <= elsewhere) return false;
+    kept = at <= elsewhere;
     if (at >= kClearlyBetter * elsewhere) refuting++;
-  }
-  return refuting >= kLeastTelling;
+    return kept;
+  });
+  return !kept && refuting >= kLeastTelling;
+}
+
+DepthCheck::Support DepthCheck::support(int camera, int side,
+                                        const ReldispRegion &g,
+                                        double disparity) {
+  if (!ready()) return Support::kUntold;
+  const Box box = reduced_box(g);
+  const double d = disparity / scale_;
+  const double allowed = agreement(d);
+  int k0, k1;
+  if (!search_window(min_d_, max_d_, k0, k1)) return Support::kUntold;
+  Support found = Support::kUntold;
+  each_inward_strip(camera, side, box, k0, k1, [&] {
+    const uint32_t at = least_cost(k0, d, allowed, true);
+    const uint32_t elsewhere = least_cost(k0, d, allowed, false);
+    // Not a tie: a texture that repeats fits as well a period away.
+    found = elsewhere > at && elsewhere >= kClearlyBetter * at
+                ? Support::kBorne
+                : Support::kDoubted;
+    return found == Support::kBorne;
+  });
+  return found;
+}
+
+int DepthCheck::prefers(int camera, int side, const ReldispRegion &g,
+                        double first, double second) {
+  if (!ready()) return 0;
+  const Box box = reduced_box(g);
+  const double d1 = first / scale_, d2 = second / scale_;
+  int k0, k1;
+  if (!search_window(std::min(d1, d2) - kAgreePixels,
+                     std::max(d1, d2) + kAgreePixels, k0, k1))
+    return 0;
+  int votes = 0;
+  each_inward_strip(camera, side, box, k0, k1, [&] {
+    const uint32_t at1 = least_cost(k0, d1, kAgreePixels, true);
+    const uint32_t at2 = least_cost(k0, d2, kAgreePixels, true);
+    if (at2 > at1 && at2 >= kClearlyBetter * at1) votes++;
+    if (at1 > at2 && at1 >= kClearlyBetter * at2) votes--;
+    return false;
+  });
+  return (votes > 0) - (votes < 0);
 }
 
 double DepthCheck::divide(const ReldispRegion &g, double left_disparity,

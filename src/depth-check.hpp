@@ -39,6 +39,24 @@ class DepthCheck {
   bool contradicts(int camera, int side, const ReldispRegion &region,
                    double disparity);
 
+  // What camera's region, inward of its extremity (side 0: the left-most,
+  // 1: the right-most), says of a pair at this disparity (px): borne out
+  // where a strip that tells matches the other view clearly better at it
+  // than at any other; doubted where strips tell and none does (a texture
+  // that repeats fits as well a period away, and contradicts nothing);
+  // untold where no strip has the moving samples to tell.
+  enum class Support { kUntold, kDoubted, kBorne };
+  Support support(int camera, int side, const ReldispRegion &region,
+                  double disparity);
+
+  // Which of two disparities (px) camera's region, inward of its
+  // extremity on side, matches the other view clearly better at, each
+  // within a reduced px and a half (finer than a pair's agreement, which
+  // at large disparities takes in both): +1 the first, -1 the second, 0
+  // neither, as most strips that tell have it.
+  int prefers(int camera, int side, const ReldispRegion &region, double first,
+              double second);
+
   // Where the left view's region, whose left-most pair is at
   // left_disparity and right-most at right_disparity (px, too far apart
   // for one mover: two movers side by side), passes from the one to the
@@ -90,6 +108,13 @@ class DepthCheck {
   int strip_costs(int camera, int a, const Box &box, int k0, int k1,
                   int row_step);
   uint32_t least_cost(int k0, double d, double allowed, bool near) const;
+  // Calls telling() for each of the kInwardStrips strips of camera's box
+  // inward of its extremity on side (0: the left-most, 1: the right-most)
+  // with the moving samples to tell, its costs in costs_ over [k0, k1],
+  // until telling() returns true.
+  template <typename Telling>
+  void each_inward_strip(int camera, int side, const Box &box, int k0, int k1,
+                         Telling &&telling);
   // The disparities [k0, k1] (reduced px) searched for [lo, hi], within
   // the search range; false when none is.
   bool search_window(double lo, double hi, int &k0, int &k1) const;

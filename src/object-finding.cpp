@@ -137,6 +137,66 @@ void refuse_contradicted_pairs(ObjectFinding &f, const reldisp::RegionMatch &m,
   if (refused) reldisp::measure_pairs(f.params, width, o);
 }
 
+// The region a camera's box of an object covers.
+ReldispRegion box_region(const ReldispCameraMotion &box) {
+  ReldispRegion region{};
+  region.x0 = box.x0;
+  region.x1 = box.x1;
+  region.y0 = box.y0;
+  region.y1 = box.y1;
+  return region;
+}
+
+// What the strips inward of an object's extremity on side (0: the
+// left-most, 1: the right-most) say of its pair there: borne out where
+// they are in either view, untold where they tell nothing in both (a
+// mover too small for them, the far figure's arm), doubted otherwise.
+reldisp::DepthCheck::Support pair_support(ObjectFinding &f,
+                                          const ReldispObject &o, int side) {
+  using Support = reldisp::DepthCheck::Support;
+  const double d = side == 0 ? o.leftmost_disparity : o.rightmost_disparity;
+  const Support left =
+      f.depth_check.support(RELDISP_CAMERA_LEFT, side, box_region(o.left), d);
+  const Support right =
+      f.depth_check.support(RELDISP_CAMERA_RIGHT, side, box_region(o.right), d);
+  if (left == Support::kBorne || right == Support::kBorne)
+    return Support::kBorne;
+  if (left == Support::kUntold && right == Support::kUntold)
+    return Support::kUntold;
+  return Support::kDoubted;
+}
+
+// Of two pairs (two_pairs_inside), the one the pictures at the
+// extremities left standing: the two views' regions hold different things
+// (one view's region ends where the other's does not), and that the
+// pictures fit at its extremity may be a texture that repeats (the
+// barrier tape's stripes, a period away: the vtest footage with the views
+// 2 px apart vertically, frame 574, 60.2 px for 32).  It stands unless the
+// strips inward of it doubt it, or, on a piece of a band, where they do
+// not bear it out (too few rows to tell: a piece of the tape 4 rows high
+// read 79.7 px for 64 where the views' exposures differ, frame 477).
+void refuse_unborne_pair(ObjectFinding &f, int width, ReldispObject &o) {
+  using Support = reldisp::DepthCheck::Support;
+  const Support support = pair_support(f, o, o.leftmost_valid ? 0 : 1);
+  if (support == Support::kBorne ||
+      (support == Support::kUntold && !reldisp::band_piece(o)))
+    return;
+  o.leftmost_valid = o.rightmost_valid = 0;
+  reldisp::measure_pairs(f.params, width, o);
+}
+
+// Whether an object clear of the borders has two pairs for the pictures
+// to choose between: both valid, or at disparities too far apart for one
+// mover (one refused already, its disparity still one view's extremity).
+bool two_pairs_inside(const ReldispObject &o) {
+  const ReldispCameraMotion &l = o.left, &r = o.right;
+  if (l.left_at_border || l.right_at_border || r.left_at_border ||
+      r.right_at_border)
+    return false;
+  return (o.leftmost_valid && o.rightmost_valid) ||
+         reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity);
+}
+
 // Whether both of an object's pairs stand, too far apart for one mover.
 bool pairs_part(const ReldispObject &o) {
   return o.leftmost_valid && o.rightmost_valid &&
@@ -344,14 +404,37 @@ int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
 // the strips could not cut in two, is two movers in one region (a near
 // walker in front of a far one): their mean is a depth where nothing is.
 // The nearer pair stands, the near mover's own edge, since a mover in
-// front hides the one behind and not the other way round.
-void keep_nearer_mover(const ReldispParams &p, int width, ReldispObject &o) {
+// front hides the one behind and not the other way round.  Unless the
+// strips inward of it do not bear it out, or fit the farther one's
+// disparity better (compared within 3 px each: at 74.9 px a pair's
+// agreement takes in 64 too): then the farther one on the same terms, or
+// neither.  One view's region may reach beyond the other's (the vtest
+// footage with unequal views: 61.5 px beside 48.0 in frame 92, a flatter
+// view's shorter tail 74.9 beside 64.0 in frame 333).
+void keep_nearer_mover(ObjectFinding &f, int width, ReldispObject &o) {
+  using Support = reldisp::DepthCheck::Support;
   if (!pairs_part(o)) return;
-  if (o.leftmost_disparity < o.rightmost_disparity)
-    o.leftmost_valid = 0;
-  else
-    o.rightmost_valid = 0;
-  reldisp::measure_pairs(p, width, o);
+  const int nearer = o.leftmost_disparity < o.rightmost_disparity ? 1 : 0;
+  const double d[2] = {o.leftmost_disparity, o.rightmost_disparity};
+  // Whether the strips inward of side's extremity, in both views taken
+  // together, fit the other side's disparity clearly better than its own.
+  auto shows_other = [&](int side) {
+    return f.depth_check.prefers(RELDISP_CAMERA_LEFT, side, box_region(o.left),
+                                 d[side], d[1 - side]) +
+               f.depth_check.prefers(RELDISP_CAMERA_RIGHT, side,
+                                     box_region(o.right), d[side],
+                                     d[1 - side]) <
+           0;
+  };
+  int kept = nearer;
+  if (pair_support(f, o, nearer) != Support::kBorne || shows_other(nearer))
+    kept = pair_support(f, o, 1 - nearer) == Support::kBorne &&
+                   !shows_other(1 - nearer)
+               ? 1 - nearer
+               : -1;
+  o.leftmost_valid = kept == 0;
+  o.rightmost_valid = kept == 1;
+  reldisp::measure_pairs(f.params, width, o);
 }
 
 // An object left with one valid pair, whose region holds more than that
@@ -363,12 +446,7 @@ void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
   if (o.leftmost_valid == o.rightmost_valid) return;
   const int side = o.leftmost_valid ? 0 : 1;
   const double d = side == 0 ? o.leftmost_disparity : o.rightmost_disparity;
-  ReldispRegion region{};
-  region.x0 = o.left.x0;
-  region.x1 = o.left.x1;
-  region.y0 = o.left.y0;
-  region.y1 = o.left.y1;
-  const double cut = f.depth_check.reach(region, side, d);
+  const double cut = f.depth_check.reach(box_region(o.left), side, d);
   if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return;
   if (side == 0) {
     o.left.x1 = cut;
@@ -444,6 +522,8 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
                   region_motion(result->cameras[1], m.right), o);
       keep_edge_only(p, width, m, o);
       bool pictures_refute[2] = {false, false};
+      // Before the pictures judge them: they may refuse one of two.
+      const bool two_pairs = two_pairs_inside(o);
       evidence[n - 1] =
           m.quality * reldisp::confirm_extremity_pairs(p, width, together, o,
                                                        &pictures_refute);
@@ -453,6 +533,8 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
                             m.left_count > 1 || m.right_count > 1;
       if (together && doubtful)
         refuse_contradicted_pairs(f, m, width, o, pictures_refute);
+      if (together && two_pairs && o.leftmost_valid != o.rightmost_valid)
+        refuse_unborne_pair(f, width, o);
       o.left_region = m.left_first;
       o.right_region = m.right_first;
       pieces_left[n - 1] = m.left_count;
@@ -522,7 +604,7 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
     // Only now: the time offset is estimated from both pairs, which, while
     // it is not known, disagree by a mover's own speeds.
     if (together) {
-      keep_nearer_mover(p, width, o);
+      keep_nearer_mover(f, width, o);
       trim_to_reach(f, o);
     }
     withhold_if_doubtful(p, width, evidence[k], o);

@@ -513,6 +513,17 @@ bool too_far_apart(double a, double b) {
                   kPairsAgreeFraction * std::max(std::fabs(a), std::fabs(b)));
 }
 
+bool thin_mover(const ReldispObject &o) {
+  return std::min(o.left.y1 - o.left.y0, o.right.y1 - o.right.y0) <=
+         kThinMoverRows;
+}
+
+bool band_piece(const ReldispObject &o) {
+  return thin_mover(o) &&
+         std::min(o.left.x1 - o.left.x0, o.right.x1 - o.right.x0) >=
+             2.0 * kThinMoverRows;
+}
+
 double largest_disparity(const ReldispParams &params, int width) {
   return params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
 }
@@ -604,8 +615,7 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // threshold.  Where they confirm the pair, it is between the two.
     if (agrees[k]) {
       const double pictures = std::lround(left_x[k] - right_x[k]) - a.peak;
-      const bool thin = std::min(l.y1 - l.y0, r.y1 - r.y0) <= kThinMoverRows;
-      const double share = thin ? kThinPicturesShare : kPicturesShare;
+      const double share = thin_mover(o) ? kThinPicturesShare : kPicturesShare;
       *refined[k] = (1.0 - share) * disparity[k] + share * pictures;
     }
   }
@@ -656,10 +666,14 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // One pair alone, the other side cut by a border: where the cut is at
     // an outer edge (the left view's left, the right view's right, beyond
     // which the other camera does not see) the pair stands only where the
-    // pictures confirm it; the other camera may not see that thing at all.
+    // pictures confirm it as well as one edge seen twice does; the other
+    // camera may not see that thing at all (the vtest footage with the
+    // views 2 px apart vertically, frame 185: a mover at the right border
+    // read -0.1 px for 8, the pictures fitting at 0.52).
     const bool cut_outside = l.left_at_border || r.right_at_border;
     for (int k = 0; k < 2; k++)
-      if (refuted[k] || (views && cut_outside && !agrees[k])) *valid[k] = 0;
+      if (refuted[k] || (views && cut_outside && (!agrees[k] || weak[k])))
+        *valid[k] = 0;
   }
   measure_pairs(params, width, o);
   double sum = 0.0;

@@ -21,6 +21,14 @@ namespace reldisp {
 // larger).
 bool too_far_apart(double a, double b);
 
+// Whether an object, in either view, is no taller than a thin band may be
+// (a tape, kBandThickness blocks).
+bool thin_mover(const ReldispObject &o);
+// Whether it is also at least twice as long, in both views: a piece of a
+// band, along which the motion ends where it fades, not at an edge, and
+// whose stripes fit a period away.
+bool band_piece(const ReldispObject &o);
+
 // max_disparity, or half the width where it is 0.
 double largest_disparity(const ReldispParams &params, int width);
 

@@ -13,7 +13,7 @@ subdir('fuzz')
 gst_system_plugins = gst_dep.get_variable(pkgconfig : 'pluginsdir')
 test_plugins = ['coreelements', 'coretracers', 'app', 'videotestsrc',
   'videoconvertscale', 'videorate', 'videocrop', 'jpeg', 'avi', 'playback',
-  'typefindfunctions', 'compositor', 'x264', 'libav']
+  'typefindfunctions', 'compositor', 'x264', 'libav', 'videofilter']
 test_plugin_dir = meson.current_build_dir() / 'gst-plugins'
 test_plugin_links = custom_target('test-plugin-links',
   output : 'gst-plugins.stamp',
@@ -133,7 +133,12 @@ endforeach
 footage_dir = meson.project_build_root() / 'footage'
 footage_cases = [['vtest', '8'], ['vtest', '16'], ['vtest', '32'],
   ['vtest', '48'], ['vtest', '64'], ['tree', '8'], ['tree', '16'],
-  ['tree', '32'], ['vtest-paper', '16'], ['vtest-paper', '48']]
+  ['tree', '32'], ['vtest-paper', '16'], ['vtest-paper', '48'],
+  # Views that differ as two webcams' do, at the shifts where each once
+  # read a pair off by more than 5 px.
+  ['vtest-mjpeg', '64'], ['vtest-exposure', '64'],
+  ['vtest-misaligned', '8'], ['vtest-misaligned', '32'],
+  ['vtest-webcams', '48']]
 foreach case : footage_cases
   env = environment(gst_test_env_vars)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'footage-' + case[0] + '-' + case[1] + '.registry')

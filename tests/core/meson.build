@@ -40,7 +40,8 @@ core_suites = {
   'depth-check' : ['test-depth-check.cpp', 60, [
     'refutes-only-other-depths', 'each-frame-read-anew',
     'no-evidence-refutes-nothing', 'extremity-band-rows-that-move',
-    'extremity-band-rows-of-a-tape', 'runs-inside',
+    'extremity-band-rows-of-a-tape', 'support-of-a-pair',
+    'prefers-the-nearer-depth', 'runs-inside',
     'runs-short-mover-in-tall-region',
   ]],
   'kernels' : ['test-kernels.cpp', 60, [

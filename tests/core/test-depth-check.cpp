@@ -137,6 +137,76 @@ void test_no_evidence_refutes_nothing() {
       check.contradicts(RELDISP_CAMERA_LEFT, 0, region(150, 156), 30.0));
 }
 
+// What the strips say of one pair of two: a textured mover bears out its
+// own disparity, doubts another, and a mover too narrow for a strip tells
+// nothing.  A texture that repeats fits as well a period away, so it
+// bears out no disparity, though it contradicts none near its own.
+void test_support_of_a_pair() {
+  using Support = reldisp::DepthCheck::Support;
+  const double thresholds[2] = {4.0, 4.0};
+  const reldisp::DepthSearch search{-32.0, 160.0, 0.0};
+  Views v;
+  draw(v, 150, 50, 10);
+  reldisp::DepthCheck check;
+  check.prepare(v.views, thresholds, search);
+  const ReldispRegion left = region(150, 200), right = region(140, 190);
+  for (int side = 0; side < 2; side++) {
+    g_assert_true(check.support(RELDISP_CAMERA_LEFT, side, left, 10.0) ==
+                  Support::kBorne);
+    g_assert_true(check.support(RELDISP_CAMERA_RIGHT, side, right, 10.0) ==
+                  Support::kBorne);
+    g_assert_true(check.support(RELDISP_CAMERA_LEFT, side, left, 30.0) ==
+                  Support::kDoubted);
+  }
+  Views narrow;
+  draw(narrow, 150, 6, 10);
+  reldisp::DepthCheck narrow_check;
+  narrow_check.prepare(narrow.views, thresholds, search);
+  g_assert_true(narrow_check.support(RELDISP_CAMERA_LEFT, 0, region(150, 156),
+                                     10.0) == Support::kUntold);
+  // Stripes 12 px apart (6 reduced px), and a box that ends among them
+  // (as one view's region ends along a tape): at 10 and at 22 alike.
+  Views striped;
+  draw(striped, 150, 50, 10);
+  for (int y = 40; y < 160; y++)
+    for (int u = 0; u < 50; u++) {
+      const uint8_t value = texture(u % 12, y, 3);
+      striped.left[static_cast<size_t>(y) * kWidth + 150 + u] = value;
+      striped.right[static_cast<size_t>(y) * kWidth + 140 + u] = value;
+    }
+  reldisp::DepthCheck striped_check;
+  striped_check.prepare(striped.views, thresholds, search);
+  const ReldispRegion among = region(170, 200);
+  g_assert_true(striped_check.support(RELDISP_CAMERA_LEFT, 0, among, 10.0) ==
+                Support::kDoubted);
+  g_assert_true(striped_check.support(RELDISP_CAMERA_LEFT, 0, among, 22.0) ==
+                Support::kDoubted);
+  g_assert_false(
+      striped_check.contradicts(RELDISP_CAMERA_LEFT, 0, among, 10.0));
+}
+
+// Two disparities a pair's agreement (15 % of a large one) takes in
+// together are still told apart by the strips, each within 3 px.
+void test_prefers_the_nearer_depth() {
+  using Support = reldisp::DepthCheck::Support;
+  Views v;
+  draw(v, 150, 50, 30);
+  reldisp::DepthCheck check;
+  const double thresholds[2] = {4.0, 4.0};
+  check.prepare(v.views, thresholds, reldisp::DepthSearch{-32.0, 160.0, 0.0});
+  const ReldispRegion left = region(150, 200);
+  for (int side = 0; side < 2; side++) {
+    // 34 px is within the agreement of 30 (2.5 reduced px of 17): borne
+    // out as well.
+    g_assert_true(check.support(RELDISP_CAMERA_LEFT, side, left, 34.0) ==
+                  Support::kBorne);
+    g_assert_cmpint(check.prefers(RELDISP_CAMERA_LEFT, side, left, 30.0, 34.0),
+                    ==, 1);
+    g_assert_cmpint(check.prefers(RELDISP_CAMERA_LEFT, side, left, 34.0, 30.0),
+                    ==, -1);
+  }
+}
+
 // A box taller than the mover at its extremity (an arm swinging beside a
 // head and legs that reach less far): on the box's other rows the band
 // shows the wall, at another disparity.  Only the rows on which the band
@@ -335,6 +405,9 @@ int main(int argc, char **argv) {
                   test_extremity_band_rows_that_move);
   g_test_add_func("/depth-check/extremity-band-rows-of-a-tape",
                   test_extremity_band_rows_of_a_tape);
+  g_test_add_func("/depth-check/support-of-a-pair", test_support_of_a_pair);
+  g_test_add_func("/depth-check/prefers-the-nearer-depth",
+                  test_prefers_the_nearer_depth);
   g_test_add_func("/depth-check/runs-inside", test_runs_inside);
   g_test_add_func("/depth-check/runs-short-mover-in-tall-region",
                   test_runs_short_mover_in_tall_region);

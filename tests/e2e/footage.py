@@ -16,6 +16,22 @@ something the other view does not show), then how many objects are found.
   footage.py vtest-paper SHIFT   separate-objects=false, the paper's method:
                            reported, not checked against the targets above
 
+Two cameras are never one camera cropped twice; these views of vtest differ
+as two webcams' do, each on its own, and are held to >= 99.5 % of pairs
+within 1 px (and >= 1 valid object a frame):
+
+  footage.py vtest-mjpeg SHIFT       each view JPEG-compressed on its own
+                                     (quality 85 left, 50 right)
+  footage.py vtest-exposure SHIFT    the right view brighter and flatter
+                                     (another camera's exposure)
+  footage.py vtest-misaligned SHIFT  the right view 2 px higher, with
+                                     vertical-offset=2 set (as the messages'
+                                     vertical-offset-estimate says)
+  footage.py vtest-webcams SHIFT     all three at once
+
+In every case other than the paper's, no pair may be off by more than 5 px:
+one such pair is a walker reported at a distance where nothing is.
+
 The clips are in RELDISP_FOOTAGE_DIR (tests/fetch-footage.sh puts them
 there; ./run.sh test runs it).
 """
@@ -39,15 +55,36 @@ CLIPS = {
 WITHIN_PX = 1.0
 GROSS_PX = 5.0
 SHARE_WITHIN = 0.999
+SHARE_WITHIN_UNEQUAL = 0.995
+
+# How each unequal case treats the views: the left view's and the right
+# view's chain before the crop, each view's extra crop, reldisp's
+# properties.
+MJPEG = ("videoconvert ! jpegenc quality=85 ! jpegdec ! ",
+         "videoconvert ! jpegenc quality=50 ! jpegdec ! ")
+EXPOSURE = "videoconvert ! videobalance brightness=0.06 contrast=0.85 ! "
+UNEQUAL = {
+    "mjpeg": {"left": MJPEG[0], "right": MJPEG[1]},
+    "exposure": {"right": EXPOSURE},
+    "misaligned": {"left_crop": "bottom=2", "right_crop": "top=2",
+                   "reldisp": "vertical-offset=2"},
+    "webcams": {"left": MJPEG[0], "right": MJPEG[1] + EXPOSURE,
+                "left_crop": "bottom=2", "right_crop": "top=2",
+                "reldisp": "vertical-offset=2"},
+}
 
 
-def pipeline(path, decoder, shift, reldisp_extra=""):
+def pipeline(path, decoder, shift, views=None):
+    views = views or {}
+    gray = "videoconvert ! video/x-raw,format=GRAY8 ! "
     return (
-        f"filesrc location={path} ! avidemux ! {decoder} ! videoconvert ! "
-        "video/x-raw,format=GRAY8 ! tee name=t "
-        f"t. ! queue ! videocrop right={MARGIN} ! r.sink_left "
-        f"t. ! queue ! videocrop left={shift} right={MARGIN - shift} ! "
-        f"r.sink_right reldisp name=r {reldisp_extra} ! fakesink")
+        f"filesrc location={path} ! avidemux ! {decoder} ! tee name=t "
+        f"t. ! queue ! {views.get('left', '')}{gray}"
+        f"videocrop right={MARGIN} {views.get('left_crop', '')} ! r.sink_left "
+        f"t. ! queue ! {views.get('right', '')}{gray}"
+        f"videocrop left={shift} right={MARGIN - shift} "
+        f"{views.get('right_crop', '')} ! r.sink_right "
+        f"reldisp name=r {views.get('reldisp', '')} ! fakesink")
 
 
 def measure(description, shift):
@@ -78,9 +115,12 @@ def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     case, shift = sys.argv[1], int(sys.argv[2])
-    paper = case.endswith("-paper")
-    clip = case[:-len("-paper")] if paper else case
-    if clip not in CLIPS or not 0 < shift <= MARGIN:
+    clip, _, variant = case.partition("-")
+    paper = variant == "paper"
+    views = {"reldisp": "separate-objects=false"} if paper else UNEQUAL.get(
+        variant)
+    if (clip not in CLIPS or (variant and views is None)
+            or not 0 < shift <= MARGIN):
         sys.exit(__doc__)
     name, decoder, target = CLIPS[clip]
     folder = os.environ.get("RELDISP_FOOTAGE_DIR", "")
@@ -89,8 +129,7 @@ def main():
         sys.exit(f"FAILED: {path} is missing: run tests/fetch-footage.sh "
                  f"{folder or 'DIR'} (./run.sh test does)")
     Gst.init(None)
-    extra = "separate-objects=false" if paper else ""
-    m = measure(pipeline(path, decoder, shift, extra), shift)
+    m = measure(pipeline(path, decoder, shift, views), shift)
     within = 1.0 - m["off"] / m["pairs"] if m["pairs"] else 0.0
     print(f"{case} shift {shift}: {m['frames']} frames, {m['objects']} valid "
           f"objects ({m['objects'] / max(m['frames'], 1):.2f} a frame), "
@@ -100,9 +139,13 @@ def main():
     if paper:
         sys.exit(0 if m["pairs"] > 0 else "FAILED: no pair measured")
     good = True
-    if within < SHARE_WITHIN:
+    if m["gross"]:
+        print(f"FAILED: {m['gross']} pairs off by more than {GROSS_PX:g} px")
+        good = False
+    share = SHARE_WITHIN_UNEQUAL if variant else SHARE_WITHIN
+    if within < share:
         print(f"FAILED: {100 * within:.2f} % of pairs within "
-              f"{WITHIN_PX:g} px, below {100 * SHARE_WITHIN:g} %")
+              f"{WITHIN_PX:g} px, below {100 * share:g} %")
         good = False
     if "objects_per_frame" in target and (
             m["objects"] < target["objects_per_frame"] * m["frames"]):
