@@ -210,19 +210,20 @@ int DepthCheck::strip_costs(int camera, int a, const Box &box, int k0, int k1,
         const int inside0 = std::clamp(-first, 0, window);
         const int inside1 = std::clamp(width_ - first, inside0, window);
         other_row = sample_row(other, oy, first + inside0, first + inside1);
-        for (int w = 0; w < inside0; w++) {
-          other_luma_[w] = own_luma;
-          other_mismatch_[w] = kOutsideCost;
-        }
+        // Outside the other picture, a sample pairs with nothing.
+        auto outside = [&](int w0, int w1) {
+          std::fill(other_luma_.begin() + w0, other_luma_.begin() + w1,
+                    own_luma);
+          std::fill(other_mismatch_.begin() + w0, other_mismatch_.begin() + w1,
+                    kOutsideCost);
+        };
+        outside(0, inside0);
         for (int w = inside0; w < inside1; w++) {
           const uint16_t o = other_row[first + w];
           other_luma_[w] = o & 0xff;
           other_mismatch_[w] = o & kMovingBit ? 0 : kStillPenalty;
         }
-        for (int w = inside1; w < window; w++) {
-          other_luma_[w] = own_luma;
-          other_mismatch_[w] = kOutsideCost;
-        }
+        outside(inside1, window);
       }
       samples++;
       // Cost i is disparity k0 + i; the left view reads the window from

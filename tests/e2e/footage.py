@@ -44,6 +44,7 @@ import gi
 gi.require_version("Gst", "1.0")
 from gi.repository import Gst  # noqa: E402
 from messages import element_messages  # noqa: E402
+from webcam import codec_jpeg  # noqa: E402
 
 # The views leave this many columns of the frame out, so that every shift
 # up to it has views of one width.
@@ -60,17 +61,15 @@ SHARE_WITHIN_UNEQUAL = 0.995
 # How each unequal case treats the views: the left view's and the right
 # view's chain before the crop, each view's extra crop, reldisp's
 # properties.
-MJPEG = ("videoconvert ! jpegenc quality=85 ! jpegdec ! ",
-         "videoconvert ! jpegenc quality=50 ! jpegdec ! ")
-EXPOSURE = "videoconvert ! videobalance brightness=0.06 contrast=0.85 ! "
+EXPOSURE = "videobalance brightness=0.06 contrast=0.85 ! videoconvert ! "
+MISALIGNED = {"left_crop": "bottom=2", "right_crop": "top=2",
+              "reldisp": "vertical-offset=2"}
 UNEQUAL = {
-    "mjpeg": {"left": MJPEG[0], "right": MJPEG[1]},
-    "exposure": {"right": EXPOSURE},
-    "misaligned": {"left_crop": "bottom=2", "right_crop": "top=2",
-                   "reldisp": "vertical-offset=2"},
-    "webcams": {"left": MJPEG[0], "right": MJPEG[1] + EXPOSURE,
-                "left_crop": "bottom=2", "right_crop": "top=2",
-                "reldisp": "vertical-offset=2"},
+    "mjpeg": {"left": codec_jpeg(85), "right": codec_jpeg(50)},
+    "exposure": {"right": "videoconvert ! " + EXPOSURE},
+    "misaligned": MISALIGNED,
+    "webcams": {**MISALIGNED, "left": codec_jpeg(85),
+                "right": codec_jpeg(50) + EXPOSURE},
 }
 
 
