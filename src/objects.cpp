@@ -74,13 +74,14 @@ constexpr double kSideBySideQuality = 0.5;
 // Two pairs that the pictures fit well beyond the slack, at shifts within
 // this many px of each other, are one view's edges misplaced together.
 constexpr int kSameShiftSlack = 1;
-// An object's two extremity pairs agree within this many px or this
-// fraction of their disparity (a walker's hands and shoulders stay within
-// 8 %); beyond, one of them is another thing's.  Within kPairsSamePixels
-// they confirm each other.
-constexpr double kPairsAgreePixels = 2.0;
-constexpr double kPairsAgreeFraction = 0.08;
+// An object's two extremity pairs within this many px confirm each other.
+// They agree within that or this fraction of their disparity (a walker's
+// hands and shoulders stay within 8 %); beyond, one of them is another
+// thing's.  With a floor of 2 px, two figures at close depths (7-9 px)
+// were one object at their mean (the crowd at noise 2: 8 of 1,728 valid
+// objects more than 1 px off every figure; 5 of 1,748 within 1 px).
 constexpr double kPairsSamePixels = 1.0;
+constexpr double kPairsAgreeFraction = 0.08;
 // A confirmed pair is placed at the mean of the motion's edge and the
 // pictures' (kPicturesShare of the way to the pictures'); on a mover no
 // taller than a thin band may be (a tape, kBandThickness blocks), at
@@ -509,7 +510,7 @@ std::vector<RegionMatch> match_regions(const ReldispParams &params, int width,
 
 bool too_far_apart(double a, double b) {
   return std::fabs(a - b) >
-         std::max(kPairsAgreePixels,
+         std::max(kPairsSamePixels,
                   kPairsAgreeFraction * std::max(std::fabs(a), std::fabs(b)));
 }
 

@@ -17,7 +17,7 @@
 namespace reldisp {
 
 // Two disparities too far apart for one mover: further apart than an
-// object's two pairs may be (kPairsAgreePixels, kPairsAgreeFraction of the
+// object's two pairs may be (kPairsSamePixels, kPairsAgreeFraction of the
 // larger).
 bool too_far_apart(double a, double b);
 

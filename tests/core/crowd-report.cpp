@@ -93,6 +93,13 @@ int main(int argc, char **argv) {
         why[pair_check::Tally::kOwnOtherDepth],
         why[pair_check::Tally::kWithinWider], why[pair_check::Tally::kPartly],
         why[pair_check::Tally::kInNone]);
+    if (t.still[k])
+      std::printf(
+          "  its extremities still (< %.0f px since the reference) in %d of "
+          "the %d frames, measured in %d of them and in %d of the %d others\n",
+          pair_check::kStillPixels, t.still[k], t.visible[k],
+          t.measured_still[k], t.measured[k] - t.measured_still[k],
+          t.visible[k] - t.still[k]);
   }
   return 0;
 }

@@ -20,7 +20,7 @@ core_suites = {
     'side-by-side-divided', 'side-by-side-at-two-depths',
     'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',
     'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
-    'sliver-not-paired', 'depth-jump-refused',
+    'sliver-not-paired', 'depth-jump-refused', 'pairs-agree-within-a-pixel',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'cross-both-measured',

@@ -85,6 +85,12 @@ struct Tally {
     kWhyCount
   };
   int unmeasured[RELDISP_SCENE_MAX_FIGURES][kWhyCount] = {};
+  // Of the frames in view, those in which neither of the figure's
+  // extremities moved kStillPixels since the reference (a figure at rest
+  // whose waving arm turns: its motion has no extremities to pair), and
+  // of them the frames it was measured in all the same.
+  int still[RELDISP_SCENE_MAX_FIGURES] = {};
+  int measured_still[RELDISP_SCENE_MAX_FIGURES] = {};
   int valid_objects = 0;
   // Valid objects whose disparity (this frame's, not smoothed) is this far
   // from every figure in their columns.
@@ -120,6 +126,26 @@ struct Tally {
     by_confidence_off_5px[bin] += worst_pair_error > 5.0;
   }
 };
+
+// Less than this (px) between a frame and its reference, an extremity
+// has not moved: the motion's edge lies where the filtered difference
+// crosses the threshold, and a sub-pixel step of an edge seldom takes it
+// across.
+constexpr double kStillPixels = 1.0;
+
+// Whether neither of figure f's extremities, in the left view, moved
+// kStillPixels from the reference's truth (which lists the same figures).
+inline bool extremities_still(const ReldispFigureTruth &f,
+                              const ReldispSceneTruth &reference) {
+  for (int k = 0; k < reference.n_figures; k++) {
+    const ReldispFigureTruth &r = reference.figures[k];
+    if (r.id != f.id) continue;
+    const int left = RELDISP_CAMERA_LEFT;
+    return std::fabs(f.leftmost_x[left] - r.leftmost_x[left]) < kStillPixels &&
+           std::fabs(f.rightmost_x[left] - r.rightmost_x[left]) < kStillPixels;
+  }
+  return false;
+}
 
 // Whether a valid object over figure f's columns reads its depth: within
 // 1 px of the figure's disparities at the pairs it used.
@@ -188,8 +214,11 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
     const ReldispFigureTruth &f = t.figures[k];
     if (!f.within_both_views || f.occluded) continue;
     tally.visible[k]++;
+    const bool still = extremities_still(f, truths[1]);
+    tally.still[k] += still;
     if (measuring_object(r, f)) {
       tally.measured[k]++;
+      tally.measured_still[k] += still;
       continue;
     }
     tally.unmeasured[k][unmeasured_why(r, f, object_of(r, f))]++;

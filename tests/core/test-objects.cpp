@@ -11,6 +11,7 @@
 #include <map>
 #include <vector>
 
+#include "objects.hpp"
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
 #include "scene-truth.hpp"
@@ -945,6 +946,18 @@ void test_depth_jump_refused() {
   }
 }
 
+// One mover's two extremity pairs agree within 1 px, or within 8 % of the
+// larger where that is more (a near walker's hands and shoulders).  With
+// a floor of 2 px, two figures at close depths (7-9 px) in one region
+// agreed, and the region read their mean, a depth where neither is.
+void test_pairs_agree_within_a_pixel() {
+  g_assert_false(reldisp::too_far_apart(8.9, 8.0));
+  g_assert_true(reldisp::too_far_apart(8.9, 7.4));
+  g_assert_true(reldisp::too_far_apart(-4.0, -2.5));
+  g_assert_false(reldisp::too_far_apart(30.0, 28.0));
+  g_assert_true(reldisp::too_far_apart(30.0, 27.5));
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -973,6 +986,8 @@ int main(int argc, char **argv) {
                   test_agreeing_pair_placed_further_dropped);
   g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
   g_test_add_func("/objects/depth-jump-refused", test_depth_jump_refused);
+  g_test_add_func("/objects/pairs-agree-within-a-pixel",
+                  test_pairs_agree_within_a_pixel);
   g_test_add_func("/objects/ambiguous-partner-refused",
                   test_ambiguous_partner_refused);
   return g_test_run();
