@@ -273,6 +273,7 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
     result->state = size_changed  ? RELDISP_FRAME_RESET_SIZE
                     : time_broken ? RELDISP_FRAME_RESET_TIME
                                   : RELDISP_FRAME_FIRST;
+    if (size_changed) a->tracker.forget_pixel_estimates();
     for (int c = 0; c < 2; c++) {
       a->cameras[c].reset();
       a->cameras[c].store_reference(*frames[c], borrow);
@@ -317,10 +318,18 @@ ReldispStatus process(ReldispAnalyzer *a, const ReldispPlane *left,
         {a->cameras[0].last_pair(), a->cameras[1].last_pair()},
         noise[0].block_threshold,
         {a->cameras[0].last_bands(), a->cameras[1].last_bands()}};
-    reldisp::ObjectFinding finding{a->params, a->regions, a->depth_check,
+    // The cameras' vertical offset as the objects so far show it, once
+    // they do, unless the user's is to be kept.
+    ReldispParams used = a->params;
+    double estimate = 0.0;
+    if (a->params.estimate_vertical_offset &&
+        a->tracker.vertical_offset_estimate(estimate))
+      used.vertical_offset = estimate;
+    reldisp::ObjectFinding finding{used, a->regions, a->depth_check,
                                    a->tracker};
     reldisp::find_objects(finding, width, timestamp, times,
                           lens.distorts() ? nullptr : &views, result);
+    result->alignment.vertical_offset_used = used.vertical_offset;
     remember_nearest(a, width, result);
   }
   a->have_time = timestamp >= 0;
@@ -477,6 +486,7 @@ void reldisp_params_init_defaults(ReldispParams *params) {
   params->k1 = 0.0;
   params->k2 = 0.0;
   params->min_confidence = 0.2;
+  params->estimate_vertical_offset = 1;
 }
 
 ReldispStatus reldisp_params_validate(const ReldispParams *params,

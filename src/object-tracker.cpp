@@ -74,6 +74,9 @@ constexpr double kCoastingReach = 0.25;
 // after kMinimumVerticalSamples.
 constexpr size_t kVerticalWindow = 64;
 constexpr uint32_t kMinimumVerticalSamples = 8;
+// One mover's box is this tall in both views, to the thresholding of its
+// top and bottom edges.
+constexpr double kSameHeightPixels = 2.0;
 
 // The far movers: a low percentile of the disparities of recent objects,
 // known once enough have been seen.
@@ -497,32 +500,86 @@ void ObjectTracker::follow(const ReldispParams &params, int width,
   o.age = t.age;
 }
 
-void ObjectTracker::refresh_alignment(const ReldispObject *objects,
+void ObjectTracker::EdgeOffsets::add(double offset) {
+  ring.resize(kVerticalWindow);
+  ring[next] = offset;
+  next = (next + 1) % kVerticalWindow;
+  samples++;
+}
+
+bool ObjectTracker::EdgeOffsets::known() const {
+  return samples >= kMinimumVerticalSamples;
+}
+
+double ObjectTracker::EdgeOffsets::median() const {
+  const size_t held = std::min<size_t>(samples, kVerticalWindow);
+  return median_of(std::vector<double>(
+      ring.begin(), ring.begin() + static_cast<ptrdiff_t>(held)));
+}
+
+void ObjectTracker::forget_pixel_estimates() {
+  whole_edges_ = EdgeOffsets();
+  cut_edges_ = EdgeOffsets();
+  vertical_estimate_ = 0.0;
+  far_next_ = 0;
+  far_samples_ = 0;
+}
+
+bool ObjectTracker::vertical_offset_estimate(double &offset) const {
+  offset = vertical_estimate_;
+  return whole_edges_.known() || cut_edges_.known();
+}
+
+void ObjectTracker::refresh_alignment(const ReldispParams &params,
+                                      const ReldispObject *objects,
                                       uint32_t n_objects,
                                       ReldispAlignment &alignment) {
-  // The vertical offset from every paired object's edges clear of a
-  // border, valid or not: an offset beyond vertical_tolerance makes every
-  // object invalid, and that is when the estimate is needed.
-  vertical_offsets_.resize(kVerticalWindow);
+  // The vertical offset from the edges of every paired object, valid or
+  // not (an offset beyond vertical_tolerance makes every object invalid,
+  // and that is when the estimate is needed), whose boxes are as tall in
+  // both views: one mover seen twice.  Regions merged differently in the
+  // two views (a row of people in one, part of it in the other) are paired
+  // too, and their tops and bottoms are different movers'; a mover found
+  // in a left region that nothing on the right matched has the left box
+  // for its right one, an offset of 0.  On the plaza footage with the
+  // views 2 px apart, with those the estimate was more than 0.5 px off in
+  // 387-624 of 792 frames, mostly near 0.  An object cut by the same
+  // border in both views (a person before a webcam, cut by the bottom)
+  // has one edge to tell, and no height to check the pairing by: such
+  // edges are used only while the others are too few, and only within
+  // vertical_tolerance of vertical_offset (on the plaza, boxes as high as
+  // the picture in both views, one region holding different movers in
+  // each, read -37 to -60 px, and 7 frames were matched 37 px off).
   for (uint32_t k = 0; k < n_objects; k++) {
     const ReldispObject &o = objects[k];
     if (o.left.brightness_change || o.right.brightness_change) continue;
+    if (o.right_region < 0) continue;
     const ReldispCameraMotion &l = o.left, &r = o.right;
-    auto add = [this](double v) {
-      vertical_offsets_[vertical_next_] = v;
-      vertical_next_ = (vertical_next_ + 1) % kVerticalWindow;
-      vertical_samples_++;
-    };
-    if (!l.top_at_border && !r.top_at_border) add(l.y0 - r.y0);
-    if (!l.bottom_at_border && !r.bottom_at_border) add(l.y1 - r.y1);
+    const bool tops = !l.top_at_border && !r.top_at_border;
+    const bool bottoms = !l.bottom_at_border && !r.bottom_at_border;
+    if (tops && bottoms) {
+      if (std::fabs((l.y1 - l.y0) - (r.y1 - r.y0)) > kSameHeightPixels)
+        continue;
+      whole_edges_.add(l.y0 - r.y0);
+      whole_edges_.add(l.y1 - r.y1);
+      continue;
+    }
+    double edge;
+    if (tops && l.bottom_at_border && r.bottom_at_border)
+      edge = l.y0 - r.y0;
+    else if (bottoms && l.top_at_border && r.top_at_border)
+      edge = l.y1 - r.y1;
+    else
+      continue;
+    if (std::fabs(edge - params.vertical_offset) <= params.vertical_tolerance)
+      cut_edges_.add(edge);
   }
-  const size_t held = std::min<size_t>(vertical_samples_, kVerticalWindow);
-  alignment.vertical_offset_samples = vertical_samples_;
+  const EdgeOffsets &used =
+      whole_edges_.known() || !cut_edges_.known() ? whole_edges_ : cut_edges_;
+  alignment.vertical_offset_samples = used.samples;
+  vertical_estimate_ = used.median();
   alignment.vertical_offset_known =
-      vertical_samples_ >= kMinimumVerticalSamples;
-  alignment.vertical_offset = median_of(std::vector<double>(
-      vertical_offsets_.begin(),
-      vertical_offsets_.begin() + static_cast<ptrdiff_t>(held)));
+      vertical_offset_estimate(alignment.vertical_offset);
   refresh_far_movers(objects, n_objects, alignment);
   time_offset_.refit();
   const TimeOffsetEstimator::Estimate e = time_offset_.estimate();
@@ -574,7 +631,7 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
                                }),
                 tracks_.end());
 
-  refresh_alignment(objects, n_objects, alignment);
+  refresh_alignment(params, objects, n_objects, alignment);
   return std::llround(ft.skews[0] * 1e9);
 }
 

@@ -54,6 +54,12 @@ class ObjectTracker {
   // the timestamps' skew), smooths its disparity when smoothing is on (and
   // the distances from it), then updates the alignment estimates.  Returns
   // the skew used between the current frames, ns.
+  // The cameras' vertical offset as estimated so far (px; left minus
+  // right), when it is known.
+  bool vertical_offset_estimate(double &offset) const;
+  // Forgets the estimates counted in pixels (the vertical offset, the far
+  // movers' disparity): at another frame size they no longer hold.
+  void forget_pixel_estimates();
   int64_t update(const ReldispParams &params, int width, int64_t timestamp,
                  const ExposureTimes &times, ReldispObject *objects,
                  const bool *doubtful, uint32_t n_objects,
@@ -122,7 +128,8 @@ class ObjectTracker {
               const Measure &m, Track &t, ReldispObject &o);
   // The vertical offset, the far movers and the time offset from the
   // frame's objects.
-  void refresh_alignment(const ReldispObject *objects, uint32_t n_objects,
+  void refresh_alignment(const ReldispParams &params,
+                         const ReldispObject *objects, uint32_t n_objects,
                          ReldispAlignment &alignment);
   void refresh_far_movers(const ReldispObject *objects, uint32_t n_objects,
                           ReldispAlignment &alignment);
@@ -144,9 +151,20 @@ class ObjectTracker {
   uint32_t next_id_ = 1;
   bool have_time_ = false;
   int64_t last_time_ = 0;
-  std::vector<double> vertical_offsets_;  // a ring of recent samples
-  size_t vertical_next_ = 0;
-  uint32_t vertical_samples_ = 0;
+  // Recent vertical offsets of objects' edges, kVerticalWindow of them.
+  struct EdgeOffsets {
+    std::vector<double> ring;
+    size_t next = 0;
+    uint32_t samples = 0;
+    void add(double offset);
+    bool known() const;
+    double median() const;
+  };
+  // From objects clear of the borders (both edges), and from objects cut by
+  // one border in both views (the other edge): used while the first are
+  // too few.
+  EdgeOffsets whole_edges_, cut_edges_;
+  double vertical_estimate_ = 0.0;
   std::vector<double> far_disparities_;  // a ring of recent disparities
   size_t far_next_ = 0;
   uint32_t far_samples_ = 0;

@@ -127,7 +127,8 @@ typedef struct
   double min_disparity;
   double max_disparity;
   /* The left camera's picture lies this many px lower than the right's
-   * (left minus right); matching and the vertical checks allow for it. */
+   * (left minus right); matching and the vertical checks allow for it.
+   * With estimate_vertical_offset, only until the offset is estimated. */
   double vertical_offset;
   /* f * B in px * metres, so that distance = distance_scale / (disparity +
    * disparity_offset); 0 = from baseline and hfov.  Set by calibration. */
@@ -158,6 +159,12 @@ typedef struct
   /* An object measured with less confidence than this (0..1) is reported
    * but not valid: its pairs are not used (0 = every object). */
   double min_confidence;
+  /* Boolean, default on: once the cameras' vertical offset has been
+   * estimated from the objects (ReldispAlignment.vertical_offset_known),
+   * the estimate is used instead of vertical_offset, so that cameras at
+   * slightly different heights need no setting.  Off, vertical_offset is
+   * used as it is (set or locked by the user). */
+  int estimate_vertical_offset;
 } ReldispParams;
 
 typedef struct
@@ -258,8 +265,13 @@ typedef struct
  * measured so far, so that a user can straighten them. */
 typedef struct
 {
-  /* The left picture lies this many px lower than the right one (median of
-   * matched objects' top and bottom edges); known after 8 samples. */
+  /* The left picture lies this many px lower than the right one: the
+   * median of the last 64 top and bottom edges' offsets of matched objects
+   * whose boxes are clear of the borders and equally tall in both views (a
+   * region merged differently in the two views is neither); while there
+   * are fewer than 8 of those, of the other edges of objects cut by the
+   * same border in both views that lie within vertical_tolerance of
+   * vertical_offset.  Known after 8 samples. */
   int vertical_offset_known;
   double vertical_offset;
   uint32_t vertical_offset_samples;
@@ -281,6 +293,9 @@ typedef struct
   int time_offset_known;
   int64_t time_offset_estimate_ns;
   uint32_t time_offset_samples;
+  /* The vertical offset this frame was matched with (px): vertical_offset,
+   * or with estimate_vertical_offset the estimate once it is known. */
+  double vertical_offset_used;
 } ReldispAlignment;
 
 typedef struct

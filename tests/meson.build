@@ -138,7 +138,7 @@ footage_cases = [['vtest', '8'], ['vtest', '16'], ['vtest', '32'],
   # read a pair off by more than 5 px.
   ['vtest-mjpeg', '64'], ['vtest-exposure', '64'],
   ['vtest-misaligned', '8'], ['vtest-misaligned', '32'],
-  ['vtest-webcams', '48']]
+  ['vtest-locked', '32'], ['vtest-webcams', '8'], ['vtest-webcams', '48']]
 foreach case : footage_cases
   env = environment(gst_test_env_vars)
   env.set('GST_REGISTRY', meson.current_build_dir() / 'footage-' + case[0] + '-' + case[1] + '.registry')

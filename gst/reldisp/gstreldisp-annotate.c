@@ -131,15 +131,17 @@ gst_reldisp_annotate_view (const ReldispCanvas * canvas,
 }
 
 /* Whether the estimated vertical offset is beyond what vertical-tolerance
- * allows for around the one set: then nothing can be measured until
- * vertical-offset is set to it (or the cameras are straightened). */
+ * allows for around the one set, with the estimate not used in its place:
+ * then nothing can be measured until vertical-offset is set to it (or the
+ * cameras are straightened). */
 gboolean
 gst_reldisp_vertical_offset_to_set (const ReldispResult * result,
     const ReldispParams * params)
 {
   const ReldispAlignment *alignment = &result->alignment;
 
-  return alignment->vertical_offset_known &&
+  return !params->estimate_vertical_offset &&
+      alignment->vertical_offset_known &&
       fabs (alignment->vertical_offset - params->vertical_offset) >
       params->vertical_tolerance;
 }

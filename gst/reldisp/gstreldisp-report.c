@@ -174,7 +174,9 @@ gst_reldisp_structure_of_result (const ReldispResult * result,
     gst_structure_set (s, "time-offset-estimate", G_TYPE_INT64,
         alignment->time_offset_estimate_ns, NULL);
   if (result->state == RELDISP_FRAME_ANALYSED)
-    gst_structure_set (s, "camera-skew", G_TYPE_INT64, result->skew_ns, NULL);
+    gst_structure_set (s, "camera-skew", G_TYPE_INT64, result->skew_ns,
+        "vertical-offset-used", G_TYPE_DOUBLE, alignment->vertical_offset_used,
+        NULL);
 
   g_value_init (&objects, GST_TYPE_LIST);
   for (i = 0; i < result->n_objects; i++) {

@@ -73,6 +73,9 @@
  * - `vertical-offset-estimate`, `far-disparity` (gdouble): running
  *   estimates of the cameras' alignment, once known (the vertical offset;
  *   the disparity of the farthest movers, negative for toed-in cameras)
+ * - `vertical-offset-used` (gdouble): the vertical offset the frame was
+ *   matched with: #GstRelDisp:vertical-offset, or the estimate once known
+ *   with #GstRelDisp:estimate-vertical-offset (analysed frames only)
  *
  * The top-level measurement fields describe the nearest valid object.
  * With #GstRelDisp:separate-objects off, all of a camera's motion is one
@@ -148,6 +151,7 @@ enum
   PROP_MIN_DISPARITY,
   PROP_MAX_DISPARITY,
   PROP_VERTICAL_OFFSET,
+  PROP_ESTIMATE_VERTICAL_OFFSET,
   PROP_DISTANCE_SCALE,
   PROP_SMOOTHING,
   PROP_SMOOTHING_BETA,
@@ -331,13 +335,28 @@ static const CoreProperty core_properties[] = {
    * GstRelDisp:vertical-offset:
    *
    * How many pixels lower the left picture lies than the right one
-   * (misaligned cameras); pairing and the vertical checks allow for it.  The
-   * messages' `vertical-offset-estimate` is a value to put here.
+   * (misaligned cameras); pairing and the vertical checks allow for it.
+   * With #GstRelDisp:estimate-vertical-offset, only until the offset has
+   * been estimated (the messages' `vertical-offset-estimate`).
    */
   {PROP_VERTICAL_OFFSET, "vertical-offset", "Vertical offset",
         "Pixels the left picture lies lower than the right one (see the "
         "messages' vertical-offset-estimate)", G_TYPE_DOUBLE,
       FIELD (vertical_offset), -SIDE, SIDE, TRUE},
+  /**
+   * GstRelDisp:estimate-vertical-offset:
+   *
+   * Estimate how much lower the left picture lies from the objects' top
+   * and bottom edges (the messages' `vertical-offset-estimate`) and use it
+   * once it is known, a few frames after something moves: cameras at
+   * slightly different heights need no setting.  Off,
+   * #GstRelDisp:vertical-offset is used as it is.
+   */
+  {PROP_ESTIMATE_VERTICAL_OFFSET, "estimate-vertical-offset",
+        "Estimate vertical offset",
+        "Estimate the cameras' vertical offset from the objects and use it "
+        "(off: vertical-offset as set)", G_TYPE_BOOLEAN,
+      FIELD (estimate_vertical_offset), 0, 1, FALSE},
   /**
    * GstRelDisp:distance-scale:
    *

@@ -15,7 +15,8 @@ core_suites = {
   ]],
   'objects' : ['test-objects.cpp', 300, [
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
-    'calibrate-two-points', 'vertical-offset-estimate', 'unmatched-region',
+    'calibrate-two-points', 'vertical-offset-estimate',
+    'vertical-offset-used', 'unmatched-region',
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
     'side-by-side-divided', 'side-by-side-at-two-depths',
     'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',

@@ -437,6 +437,52 @@ void test_vertical_offset_estimate() {
       1.0);
 }
 
+// Once known, the estimate (as of the frame before) is what a frame is
+// matched with, unless estimate_vertical_offset is off; at another frame
+// size it is forgotten, being in pixels of the old one.
+void test_vertical_offset_used() {
+  ReldispSceneParams scene = scene_params(RELDISP_SCENARIO_WALK);
+  scene.vertical_shift = 6.0;
+  for (int estimating = 0; estimating < 2; estimating++) {
+    ReldispParams params = analyzer_params();
+    params.estimate_vertical_offset = estimating;
+    params.vertical_offset = -1.5;
+    Run run(scene, params);
+    run.play(4.0);
+    const size_t n = run.frames.size();
+    g_assert_cmpuint(n, >, 100);
+    const ReldispAlignment &before = run.frames[n - 2].result.alignment;
+    const ReldispAlignment &last = run.frames[n - 1].result.alignment;
+    g_assert_true(before.vertical_offset_known);
+    g_assert_cmpfloat(std::fabs(before.vertical_offset + 6.0), <=, 1.0);
+    g_assert_cmpfloat(last.vertical_offset_used, ==,
+                      estimating ? before.vertical_offset : -1.5);
+    // Matched with the cameras' own offset, the walker's pairs stand.
+    int valid = 0;
+    for (size_t k = n - 60; k < n; k++)
+      valid += run.frames[k].result.n_objects > 0 &&
+               run.frames[k].result.objects[0].valid;
+    g_test_message("estimating %d: valid in %d of the last 60 frames",
+                   estimating, valid);
+    g_assert_cmpint(valid, >=, 54);
+
+    ReldispSceneParams small_scene = scene;
+    ReldispScene *small = reldisp_scene_new(&small_scene, nullptr);
+    g_assert_nonnull(small);
+    RenderedPair views(kWidth / 2, kHeight / 2);
+    ReldispResult r;
+    for (int i = 0; i < 2; i++) {
+      const double t = 5.0 + i / kFps;
+      views.analyse(small, run.analyzer(), t,
+                    static_cast<int64_t>(t * 1e9 + 0.5), r);
+    }
+    g_assert_cmpint(r.state, ==, RELDISP_FRAME_ANALYSED);
+    g_assert_false(r.alignment.vertical_offset_known);
+    g_assert_cmpfloat(r.alignment.vertical_offset_used, ==, -1.5);
+    reldisp_scene_free(small);
+  }
+}
+
 // Toed-in cameras (2 degrees) and a mover at 5 m: even the farthest mover's
 // disparity is negative, so the toe-in is certain, and the estimate is that
 // disparity.
@@ -970,6 +1016,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/calibrate-two-points", test_calibrate_two_points);
   g_test_add_func("/objects/vertical-offset-estimate",
                   test_vertical_offset_estimate);
+  g_test_add_func("/objects/vertical-offset-used", test_vertical_offset_used);
   g_test_add_func("/objects/unmatched-region", test_unmatched_region);
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);

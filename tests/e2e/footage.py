@@ -24,10 +24,17 @@ within 1 px (and >= 1 valid object a frame):
                                      (quality 85 left, 50 right)
   footage.py vtest-exposure SHIFT    the right view brighter and flatter
                                      (another camera's exposure)
-  footage.py vtest-misaligned SHIFT  the right view 2 px higher, with
-                                     vertical-offset=2 set (as the messages'
-                                     vertical-offset-estimate says)
-  footage.py vtest-webcams SHIFT     all three at once
+  footage.py vtest-misaligned SHIFT  the right view 2 px higher, nothing
+                                     set: reldisp estimates the offset and
+                                     uses it
+  footage.py vtest-locked SHIFT      the same with vertical-offset=2 set by
+                                     hand and estimate-vertical-offset=false
+  footage.py vtest-webcams SHIFT     compressed, exposed and misaligned at
+                                     once, nothing set
+
+In every case the messages' vertical-offset-estimate, once known, is within
+0.5 px of the views' true offset (0, or 2 where misaligned), and on vtest
+known in half the frames or more.
 
 In every case other than the paper's, no pair may be off by more than 5 px:
 one such pair is a walker reported at a distance where nothing is.
@@ -50,24 +57,30 @@ from webcam import codec_jpeg  # noqa: E402
 # up to it has views of one width.
 MARGIN = 64
 CLIPS = {
-    "vtest": ("vtest.avi", "avdec_msmpeg4", {"objects_per_frame": 1.0}),
-    "tree": ("tree.avi", "avdec_cinepak", {"pairs": 15}),
+    "vtest": ("vtest.avi", "avdec_msmpeg4",
+              {"objects_per_frame": 1.0, "estimated_share": 0.5}),
+    # The hand is cut by the picture's bottom edge: its top edge alone
+    # gives the vertical offset, and at some shifts nothing does.
+    "tree": ("tree.avi", "avdec_cinepak", {"pairs": 15,
+                                           "estimated_share": 0.0}),
 }
 WITHIN_PX = 1.0
+ESTIMATE_WITHIN_PX = 0.5
 GROSS_PX = 5.0
 SHARE_WITHIN = 0.999
 SHARE_WITHIN_UNEQUAL = 0.995
 
 # How each unequal case treats the views: the left view's and the right
 # view's chain before the crop, each view's extra crop, reldisp's
-# properties.
+# properties, and how much lower the left view lies (px).
 EXPOSURE = "videobalance brightness=0.06 contrast=0.85 ! videoconvert ! "
-MISALIGNED = {"left_crop": "bottom=2", "right_crop": "top=2",
-              "reldisp": "vertical-offset=2"}
+MISALIGNED = {"left_crop": "bottom=2", "right_crop": "top=2", "offset": 2.0}
 UNEQUAL = {
     "mjpeg": {"left": codec_jpeg(85), "right": codec_jpeg(50)},
     "exposure": {"right": "videoconvert ! " + EXPOSURE},
     "misaligned": MISALIGNED,
+    "locked": {**MISALIGNED,
+               "reldisp": "vertical-offset=2 estimate-vertical-offset=false"},
     "webcams": {**MISALIGNED, "left": codec_jpeg(85),
                 "right": codec_jpeg(50) + EXPOSURE},
 }
@@ -86,13 +99,18 @@ def pipeline(path, decoder, shift, views=None):
         f"reldisp name=r {views.get('reldisp', '')} ! fakesink")
 
 
-def measure(description, shift):
+def measure(description, shift, offset):
     frames = objects = pairs = off = gross = 0
+    estimated = estimate_off = 0
     worst = []
     for s in element_messages(description):
         if s.get_name() != "reldisp" or s.get_value("state") != "analysed":
             continue
         frames += 1
+        if s.has_field("vertical-offset-estimate"):
+            estimated += 1
+            estimate_off += abs(s.get_value("vertical-offset-estimate")
+                                - offset) > ESTIMATE_WITHIN_PX
         for o in s.get_value("objects") or []:
             if not o.get_value("valid"):
                 continue
@@ -107,7 +125,8 @@ def measure(description, shift):
                 if error > WITHIN_PX:
                     worst.append((round(error, 1), frames, side))
     return {"frames": frames, "objects": objects, "pairs": pairs,
-            "off": off, "gross": gross, "worst": sorted(worst)[-5:]}
+            "off": off, "gross": gross, "worst": sorted(worst)[-5:],
+            "estimated": estimated, "estimate_off": estimate_off}
 
 
 def main():
@@ -128,16 +147,27 @@ def main():
         sys.exit(f"FAILED: {path} is missing: run tests/fetch-footage.sh "
                  f"{folder or 'DIR'} (./run.sh test does)")
     Gst.init(None)
-    m = measure(pipeline(path, decoder, shift, views), shift)
+    offset = (views or {}).get("offset", 0.0)
+    m = measure(pipeline(path, decoder, shift, views), shift, offset)
     within = 1.0 - m["off"] / m["pairs"] if m["pairs"] else 0.0
     print(f"{case} shift {shift}: {m['frames']} frames, {m['objects']} valid "
           f"objects ({m['objects'] / max(m['frames'], 1):.2f} a frame), "
           f"{m['pairs']} pairs, {m['off']} off by > {WITHIN_PX:g} px "
           f"({100 * within:.2f} % within), {m['gross']} by > {GROSS_PX:g} px;"
-          f" worst {m['worst']}", flush=True)
+          f" worst {m['worst']}; vertical offset estimated in "
+          f"{m['estimated']} frames, {m['estimate_off']} more than "
+          f"{ESTIMATE_WITHIN_PX:g} px from {offset:g}", flush=True)
     if paper:
         sys.exit(0 if m["pairs"] > 0 else "FAILED: no pair measured")
     good = True
+    if m["estimate_off"]:
+        print(f"FAILED: the vertical offset estimate is off in "
+              f"{m['estimate_off']} of {m['estimated']} frames")
+        good = False
+    if m["estimated"] < target["estimated_share"] * m["frames"]:
+        print(f"FAILED: the vertical offset is known in {m['estimated']} "
+              f"of {m['frames']} frames only")
+        good = False
     if m["gross"]:
         print(f"FAILED: {m['gross']} pairs off by more than {GROSS_PX:g} px")
         good = False

@@ -119,6 +119,7 @@ void fuzz_analyzer(Stream &s) {
     p.min_disparity = wild(s, -200, 50);
     p.max_disparity = wild(s, 0, 500);
     p.vertical_offset = wild(s, -50, 50);
+    p.estimate_vertical_offset = s.chance(20) ? 0 : 1;
     p.distance_scale = wild(s, 0, 100);
     p.smoothing = wild(s, 0, 70);
     p.smoothing_beta = wild(s, 0, 120);

@@ -325,6 +325,11 @@ typedef struct
   gboolean known;
   gdouble estimate;
   guint with_estimate;
+  /* Analysed frames, their last vertical-offset-used, and those in the
+   * second half (after frame 120) with a valid measurement. */
+  guint analysed;
+  gdouble used;
+  guint valid_late;
 } Alignment;
 
 static void
@@ -338,40 +343,68 @@ read_alignment (const GstStructure * s, gpointer data)
     a->known = TRUE;
     a->with_estimate++;
   }
+  if (gst_structure_get_double (s, "vertical-offset-used", &a->used)) {
+    gboolean valid = FALSE;
+
+    a->analysed++;
+    if (a->analysed > 120 && gst_structure_get_boolean (s, "valid", &valid)
+        && valid)
+      a->valid_late++;
+  }
 }
 
 /* The estimate is there within the tolerance (6 px) and beyond it (20 px,
- * where every object is refused): then a warning says what to set. */
+ * where every object is refused until the offset is allowed for).  It is
+ * used in place of vertical-offset, so that the walker is measured at 20
+ * px too; with estimate-vertical-offset off, a warning says what to set
+ * instead. */
 GST_START_TEST (test_vertical_offset_estimate)
 {
   static const gdouble shifts[] = { 6.0, 20.0 };
-  guint i;
+  guint i, estimating;
 
-  for (i = 0; i < G_N_ELEMENTS (shifts); i++) {
-    gchar *shift = g_strdup_printf ("vertical-shift=%g", shifts[i]);
-    gchar *desc = stereo_pipeline ("walk", shift, 240, "");
-    GstElement *pipeline = gst_parse_launch (desc, NULL);
-    Alignment a = { 0 };
+  for (i = 0; i < G_N_ELEMENTS (shifts); i++)
+    for (estimating = 0; estimating < 2; estimating++) {
+      gchar *shift = g_strdup_printf ("vertical-shift=%g", shifts[i]);
+      gchar *desc = stereo_pipeline ("walk", shift, 240,
+          estimating ? "" : "estimate-vertical-offset=false");
+      GstElement *pipeline = gst_parse_launch (desc, NULL);
+      Alignment a = { 0 };
+      const gboolean beyond = shifts[i] > 12.0;
 
-    g_clear_pointer (&last_warning, g_free);
-    run_pipeline (pipeline, read_alignment, &a);
-    fail_unless (a.known, "no estimate at a shift of %g px", shifts[i]);
-    fail_unless (a.with_estimate >= 120, "%u messages with the estimate",
-        a.with_estimate);
-    fail_unless (fabs (a.estimate + shifts[i]) <= 1.0, "estimate %f at %g",
-        a.estimate, shifts[i]);
-    if (shifts[i] > 12.0) {
-      fail_unless (last_warning != NULL, "no warning at %g px", shifts[i]);
-      fail_unless (strstr (last_warning, "vertical-offset=") != NULL, "%s",
-          last_warning);
-    } else {
-      fail_unless (last_warning == NULL, "%s", last_warning);
+      g_clear_pointer (&last_warning, g_free);
+      run_pipeline (pipeline, read_alignment, &a);
+      fail_unless (a.known, "no estimate at a shift of %g px", shifts[i]);
+      fail_unless (a.with_estimate >= 120, "%u messages with the estimate",
+          a.with_estimate);
+      fail_unless (fabs (a.estimate + shifts[i]) <= 1.0, "estimate %f at %g",
+          a.estimate, shifts[i]);
+      fail_unless (a.analysed >= 200, "%u analysed frames", a.analysed);
+      if (estimating) {
+        /* The estimate as it stood before the last frame. */
+        fail_unless (fabs (a.used - a.estimate) <= 0.25, "used %f, estimate "
+            "%f", a.used, a.estimate);
+      } else {
+        fail_unless_equals_float (a.used, 0.0);
+      }
+      if (beyond && !estimating) {
+        fail_unless (last_warning != NULL, "no warning at %g px", shifts[i]);
+        fail_unless (strstr (last_warning, "vertical-offset=") != NULL, "%s",
+            last_warning);
+        GST_INFO ("valid in %u of the last %u frames at %g px, not "
+            "estimating", a.valid_late, a.analysed - 120, shifts[i]);
+        fail_unless (a.valid_late <= 60, "valid in %u of the last %u frames "
+            "at %g px", a.valid_late, a.analysed - 120, shifts[i]);
+      } else {
+        fail_unless (last_warning == NULL, "%s", last_warning);
+        fail_unless (a.valid_late >= 100, "valid in %u of the last %u frames "
+            "at %g px", a.valid_late, a.analysed - 120, shifts[i]);
+      }
+      g_clear_pointer (&last_warning, g_free);
+      gst_object_unref (pipeline);
+      g_free (desc);
+      g_free (shift);
     }
-    g_clear_pointer (&last_warning, g_free);
-    gst_object_unref (pipeline);
-    g_free (desc);
-    g_free (shift);
-  }
 }
 
 GST_END_TEST;
