@@ -6,13 +6,17 @@
 // why).  A measurement, not a
 // test: the crowd's targets are not met yet (docs/limitations.md).
 //
-//   crowd-report [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE]]]]
+//   crowd-report [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE [VERTICAL_SHIFT
+//                [ESTIMATE_VERTICAL_OFFSET]]]]]]
 //
 // plays another scenario (walk, rotate, stand, two, cross, sideways,
-// still, crowd), at another noise sigma, for another time or with another
-// min_confidence (0 shows what the default withholds); the defaults are
-// the crowd at noise 1 for 20 s with the analyzer's defaults.
+// still, crowd), at another noise sigma, for another time, with another
+// min_confidence (0 shows what the default withholds), with the right
+// view VERTICAL_SHIFT px lower (cameras at different heights) or with
+// estimate_vertical_offset off (0); the defaults are the crowd at noise 1
+// for 20 s, level, with the analyzer's defaults.
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -41,28 +45,34 @@ int main(int argc, char **argv) {
   double noise = pair_check::kPlayedNoise, seconds = 20.0;
   ReldispParams params;
   reldisp_params_init_defaults(&params);
+  double vertical_shift = 0.0;
   const char *why = nullptr;
-  if (argc > 5 || (argc > 1 && !scenario_named(argv[1], scenario)) ||
+  if (argc > 4) params.min_confidence = std::atof(argv[4]);
+  if (argc > 5) vertical_shift = std::atof(argv[5]);
+  if (argc > 6) params.estimate_vertical_offset = std::atoi(argv[6]);
+  if (argc > 7 || (argc > 1 && !scenario_named(argv[1], scenario)) ||
       (argc > 2 && !((noise = std::atof(argv[2])) >= 0.0)) ||
       (argc > 3 && !((seconds = std::atof(argv[3])) > 0.0)) ||
-      (argc > 4 && ((params.min_confidence = std::atof(argv[4])),
-                    reldisp_params_validate(&params, &why) != RELDISP_OK))) {
+      !(std::fabs(vertical_shift) <= 100.0) ||
+      reldisp_params_validate(&params, &why) != RELDISP_OK) {
     if (why) std::fprintf(stderr, "%s\n", why);
     std::fprintf(stderr,
-                 "usage: %s [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE]]]]\n",
+                 "usage: %s [SCENARIO [NOISE [SECONDS [MIN_CONFIDENCE "
+                 "[VERTICAL_SHIFT [ESTIMATE_VERTICAL_OFFSET]]]]]]\n",
                  argv[0]);
     return 2;
   }
   const pair_check::Tally t =
-      pair_check::play(scenario, seconds, noise, &params);
+      pair_check::play(scenario, seconds, noise, &params, vertical_shift);
   std::printf(
-      "%s, %.0f s at 640x480, noise %.1f: %d frames, %.2f valid objects a "
-      "frame\n"
+      "%s, %.0f s at 640x480, noise %.1f, right view %.1f px lower: %d "
+      "frames, %.2f valid objects a frame\n"
       "pairs %d: %d off > 1 px (%.2f %%), %d off > 5 px\n"
       "objects %d: %d off > 1 px, %d off > 5 px\n",
-      kScenarioNames[scenario], seconds, noise, t.frames, t.objects_per_frame(),
-      t.pairs, t.off_1px, t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0,
-      t.off_5px, t.valid_objects, t.objects_off_1px, t.objects_off_5px);
+      kScenarioNames[scenario], seconds, noise, vertical_shift, t.frames,
+      t.objects_per_frame(), t.pairs, t.off_1px,
+      t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0, t.off_5px, t.valid_objects,
+      t.objects_off_1px, t.objects_off_5px);
   std::printf("valid objects by confidence (min-confidence %.2f):\n",
               params.min_confidence);
   for (int bin = 0; bin < pair_check::Tally::kConfidenceBins; bin++) {

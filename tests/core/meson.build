@@ -26,6 +26,7 @@ core_suites = {
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'cross-both-measured',
     'pairs-within-a-pixel', 'pairs-at-noise-2', 'figures-measured',
+    'cameras-at-different-heights',
     'sparse-mover-paired', 'doubtful-withheld',
     'crowd-far-alternative', 'truth', 'tape-joins-nothing',
     'lone-tape-is-a-region',

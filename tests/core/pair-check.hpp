@@ -229,14 +229,17 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
 // said: half the test source's default.
 constexpr double kPlayedNoise = 1.0;
 
-// The analyzer takes params, or its defaults when null.
+// The analyzer takes params, or its defaults when null; the right view
+// lies vertical_shift px lower.
 inline Tally play(ReldispScenario scenario, double seconds,
                   double noise = kPlayedNoise,
-                  const ReldispParams *params = nullptr) {
+                  const ReldispParams *params = nullptr,
+                  double vertical_shift = 0.0) {
   ReldispSceneParams sp;
   reldisp_scene_params_init_defaults(&sp);
   sp.scenario = scenario;
   sp.noise = noise;
+  sp.vertical_shift = vertical_shift;
   ReldispScene *scene = reldisp_scene_new(&sp, nullptr);
   g_assert_nonnull(scene);
   ReldispAnalyzer *analyzer = reldisp_analyzer_new(params, nullptr);

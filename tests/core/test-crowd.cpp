@@ -29,10 +29,12 @@ constexpr int kWavingFigure = kCrowdFigures - 1;
 pair_check::Tally play_reported(ReldispScenario s,
                                 double seconds = kPlayedSeconds,
                                 double noise = pair_check::kPlayedNoise,
-                                const ReldispParams *params = nullptr) {
-  g_test_message("scenario %d, %.0f s, noise %.1f:", static_cast<int>(s),
-                 seconds, noise);
-  const pair_check::Tally tally = pair_check::play(s, seconds, noise, params);
+                                const ReldispParams *params = nullptr,
+                                double vertical_shift = 0.0) {
+  g_test_message("scenario %d, %.0f s, noise %.1f, right view %.1f px lower:",
+                 static_cast<int>(s), seconds, noise, vertical_shift);
+  const pair_check::Tally tally =
+      pair_check::play(s, seconds, noise, params, vertical_shift);
   g_test_message(
       "%d frames, %.2f valid objects a frame, %d pairs: %d off > 1 px, "
       "%d off > 5 px; objects: %d off > 1 px, %d off > 5 px",
@@ -135,6 +137,20 @@ void test_crowd_pairs_at_noise_2() {
   g_assert_cmpint(tally.pairs, >, 1000);
   g_assert_cmpint(tally.off_5px, ==, 0);
   // 99.5 % within 1 px.
+  g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
+}
+
+// Cameras at different heights, nothing set: the right view 6 px lower,
+// within vertical-tolerance, so every region still pairs, but the pictures
+// at the extremities are compared 6 rows apart.  Matched with an offset
+// of 0 the crowd read 78 of 1,805 pairs off by more than 1 px and 5 by more
+// than 5 px; with the offset estimated and used, 6 of 2,553 and none.
+void test_crowd_cameras_at_different_heights() {
+  const pair_check::Tally tally = play_reported(
+      RELDISP_SCENARIO_CROWD, 20.0, pair_check::kPlayedNoise, nullptr, 6.0);
+  g_assert_cmpint(tally.pairs, >, 2000);
+  g_assert_cmpint(tally.off_5px, ==, 0);
+  g_assert_cmpint(tally.objects_off_5px, ==, 0);
   g_assert_cmpint(1000 * tally.off_1px, <=, 5 * tally.pairs);
 }
 
@@ -333,6 +349,8 @@ int main(int argc, char **argv) {
                   test_crowd_pairs_within_a_pixel);
   g_test_add_func("/crowd/pairs-at-noise-2", test_crowd_pairs_at_noise_2);
   g_test_add_func("/crowd/figures-measured", test_crowd_figures_measured);
+  g_test_add_func("/crowd/cameras-at-different-heights",
+                  test_crowd_cameras_at_different_heights);
   g_test_add_func("/crowd/sparse-mover-paired", test_sparse_mover_paired);
   g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
   g_test_add_func("/crowd/crowd-far-alternative", test_crowd_far_alternative);
