@@ -470,6 +470,25 @@ void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
   reldisp::measure_pairs(p, width, o);
 }
 
+// Matched with an offset that the estimate puts beyond vertical_tolerance
+// (estimate_vertical_offset off), the views are compared on rows that are
+// not each other's: movers found inside regions and objects cut at the top
+// and bottom, which the rows do not refuse, read other things' extremities
+// (the walker with the right view 20 px lower: 104 of 372 pairs over 20 s
+// more than 5 px off).  None stands.
+void refuse_on_other_rows(ObjectFinding &f, int width, ReldispObject *objects,
+                          uint32_t n) {
+  const ReldispParams &p = f.params;
+  double estimate = 0.0;
+  if (!f.tracker.vertical_offset_estimate(estimate) ||
+      std::fabs(estimate - p.vertical_offset) <= p.vertical_tolerance)
+    return;
+  for (uint32_t k = 0; k < n; k++) {
+    objects[k].leftmost_valid = objects[k].rightmost_valid = 0;
+    reldisp::measure_pairs(p, width, objects[k]);
+  }
+}
+
 }  // namespace
 
 void find_objects(ObjectFinding &f, int width, int64_t timestamp,
@@ -588,6 +607,7 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
         }
       }
   }
+  refuse_on_other_rows(f, width, result->objects, n);
   bool doubtful[RELDISP_MAX_OBJECTS];
   for (uint32_t k = 0; k < n; k++) {
     doubtful[k] = evidence[k] < kDoubtfulEvidence;

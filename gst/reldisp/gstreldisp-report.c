@@ -433,9 +433,9 @@ gst_reldisp_report (GstRelDisp * self, GstBuffer * outbuf,
     GST_ELEMENT_WARNING (self, STREAM, FAILED,
         ("The cameras are not level: the left picture lies %.1f px lower "
             "than the right one, more than vertical-tolerance (%.1f px) "
-            "allows, so objects are refused unless the picture cuts both their "
-            "top and bottom. Set vertical-offset=%.1f or straighten the "
-            "cameras.", alignment->vertical_offset,
+            "allows, so no object is measured. Set vertical-offset=%.1f, "
+            "leave estimate-vertical-offset on, or straighten the cameras.",
+            alignment->vertical_offset,
             settings->params.vertical_tolerance,
             alignment->vertical_offset),
         ("vertical-offset-estimate %.2f px from %u samples, vertical-offset "

@@ -356,8 +356,10 @@ read_alignment (const GstStructure * s, gpointer data)
 /* The estimate is there within the tolerance (6 px) and beyond it (20 px,
  * where every object is refused until the offset is allowed for).  It is
  * used in place of vertical-offset, so that the walker is measured at 20
- * px too; with estimate-vertical-offset off, a warning says what to set
- * instead. */
+ * px too; with estimate-vertical-offset off, nothing is measured once the
+ * estimate shows the offset (before, the walker cut at the top and bottom
+ * and movers found inside regions stood in 49 of the last 120 frames) and
+ * a warning says what to set instead. */
 GST_START_TEST (test_vertical_offset_estimate)
 {
   static const gdouble shifts[] = { 6.0, 20.0 };
@@ -391,9 +393,7 @@ GST_START_TEST (test_vertical_offset_estimate)
         fail_unless (last_warning != NULL, "no warning at %g px", shifts[i]);
         fail_unless (strstr (last_warning, "vertical-offset=") != NULL, "%s",
             last_warning);
-        GST_INFO ("valid in %u of the last %u frames at %g px, not "
-            "estimating", a.valid_late, a.analysed - 120, shifts[i]);
-        fail_unless (a.valid_late <= 60, "valid in %u of the last %u frames "
+        fail_unless (a.valid_late == 0, "valid in %u of the last %u frames "
             "at %g px", a.valid_late, a.analysed - 120, shifts[i]);
       } else {
         fail_unless (last_warning == NULL, "%s", last_warning);
