@@ -181,8 +181,7 @@ void refuse_unborne_pair(ObjectFinding &f, int width, ReldispObject &o) {
   if (support == Support::kBorne ||
       (support == Support::kUntold && !reldisp::band_piece(o)))
     return;
-  o.leftmost_valid = o.rightmost_valid = 0;
-  reldisp::measure_pairs(f.params, width, o);
+  reldisp::refuse_pairs(f.params, width, o);
 }
 
 // Whether an object clear of the borders has two pairs for the pictures
@@ -466,8 +465,7 @@ void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
 void withhold_if_doubtful(const ReldispParams &p, int width, double evidence,
                           ReldispObject &o) {
   if (!o.valid || confident(p, o, evidence)) return;
-  o.leftmost_valid = o.rightmost_valid = 0;
-  reldisp::measure_pairs(p, width, o);
+  reldisp::refuse_pairs(p, width, o);
 }
 
 // Matched with an offset that the estimate puts beyond vertical_tolerance
@@ -483,10 +481,7 @@ void refuse_on_other_rows(ObjectFinding &f, int width, ReldispObject *objects,
   if (!f.tracker.vertical_offset_estimate(estimate) ||
       std::fabs(estimate - p.vertical_offset) <= p.vertical_tolerance)
     return;
-  for (uint32_t k = 0; k < n; k++) {
-    objects[k].leftmost_valid = objects[k].rightmost_valid = 0;
-    reldisp::measure_pairs(p, width, objects[k]);
-  }
+  for (uint32_t k = 0; k < n; k++) reldisp::refuse_pairs(p, width, objects[k]);
 }
 
 }  // namespace

@@ -378,9 +378,7 @@ std::vector<int> ObjectTracker::associate(
     if (params.separate_objects && own >= 0 && own != from &&
         tracks_[own].age >= kSettledTrackAge)
       continue;
-    ReldispObject &o = objects[k];
-    o.valid = o.leftmost_valid = o.rightmost_valid = 0;
-    measure_pairs(params, width, o);
+    refuse_pairs(params, width, objects[k]);
   }
 
   for (size_t i = 0; i < tracks_.size(); i++)
@@ -520,14 +518,19 @@ double ObjectTracker::EdgeOffsets::median() const {
 void ObjectTracker::forget_pixel_estimates() {
   whole_edges_ = EdgeOffsets();
   cut_edges_ = EdgeOffsets();
-  vertical_estimate_ = 0.0;
   far_next_ = 0;
   far_samples_ = 0;
 }
 
+const ObjectTracker::EdgeOffsets &ObjectTracker::vertical_edges() const {
+  return whole_edges_.known() || !cut_edges_.known() ? whole_edges_
+                                                     : cut_edges_;
+}
+
 bool ObjectTracker::vertical_offset_estimate(double &offset) const {
-  offset = vertical_estimate_;
-  return whole_edges_.known() || cut_edges_.known();
+  const EdgeOffsets &edges = vertical_edges();
+  offset = edges.median();
+  return edges.known();
 }
 
 void ObjectTracker::refresh_alignment(const ReldispParams &params,
@@ -574,10 +577,7 @@ void ObjectTracker::refresh_alignment(const ReldispParams &params,
     if (std::fabs(edge - params.vertical_offset) <= params.vertical_tolerance)
       cut_edges_.add(edge);
   }
-  const EdgeOffsets &used =
-      whole_edges_.known() || !cut_edges_.known() ? whole_edges_ : cut_edges_;
-  alignment.vertical_offset_samples = used.samples;
-  vertical_estimate_ = used.median();
+  alignment.vertical_offset_samples = vertical_edges().samples;
   alignment.vertical_offset_known =
       vertical_offset_estimate(alignment.vertical_offset);
   refresh_far_movers(objects, n_objects, alignment);

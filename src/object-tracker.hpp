@@ -49,17 +49,17 @@ class ObjectTracker {
   // current frames [0] and between the references [1].
   void skews(const ReldispParams &params, const ExposureTimes &times,
              double (&out)[2]) const;
-  // Gives each object of the frame an id, brings its right-camera
-  // extremities to the left camera's instants (the time offset added to
-  // the timestamps' skew), smooths its disparity when smoothing is on (and
-  // the distances from it), then updates the alignment estimates.  Returns
-  // the skew used between the current frames, ns.
   // The cameras' vertical offset as estimated so far (px; left minus
   // right), when it is known.
   bool vertical_offset_estimate(double &offset) const;
   // Forgets the estimates counted in pixels (the vertical offset, the far
   // movers' disparity): at another frame size they no longer hold.
   void forget_pixel_estimates();
+  // Gives each object of the frame an id, brings its right-camera
+  // extremities to the left camera's instants (the time offset added to
+  // the timestamps' skew), smooths its disparity when smoothing is on (and
+  // the distances from it), then updates the alignment estimates.  Returns
+  // the skew used between the current frames, ns.
   int64_t update(const ReldispParams &params, int width, int64_t timestamp,
                  const ExposureTimes &times, ReldispObject *objects,
                  const bool *doubtful, uint32_t n_objects,
@@ -164,7 +164,8 @@ class ObjectTracker {
   // one border in both views (the other edge): used while the first are
   // too few.
   EdgeOffsets whole_edges_, cut_edges_;
-  double vertical_estimate_ = 0.0;
+  // The ones the estimate is taken from.
+  const EdgeOffsets &vertical_edges() const;
   std::vector<double> far_disparities_;  // a ring of recent disparities
   size_t far_next_ = 0;
   uint32_t far_samples_ = 0;

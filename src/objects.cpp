@@ -546,6 +546,11 @@ void measure_pairs(const ReldispParams &params, int width, ReldispObject &o) {
       &params, width, o.disparity, &o.relative_distance, &o.distance);
 }
 
+void refuse_pairs(const ReldispParams &params, int width, ReldispObject &o) {
+  o.leftmost_valid = o.rightmost_valid = 0;
+  measure_pairs(params, width, o);
+}
+
 double confirm_extremity_pairs(const ReldispParams &params, int width,
                                const StereoViews *views, ReldispObject &o,
                                bool (*pictures_refute)[2]) {

@@ -35,6 +35,8 @@ double largest_disparity(const ReldispParams &params, int width);
 // An object's disparity from its valid extremity pairs (their mean; valid
 // when there is one), and the distances of it.
 void measure_pairs(const ReldispParams &params, int width, ReldispObject &o);
+// Neither of o's pairs stands: o is measured again, not valid.
+void refuse_pairs(const ReldispParams &params, int width, ReldispObject &o);
 
 // Checks o's valid extremity pairs against each other and, with views
 // (may be null: nothing refused or refined), against the pictures at each
