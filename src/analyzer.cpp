@@ -127,6 +127,9 @@ const char *check_params(const ReldispParams &p) {
     return "k1 and k2 must be between -1 and 1";
   if (!finite_in(p.min_confidence, 0.0, 1.0))
     return "min_confidence must be between 0 and 1";
+  if (!finite_in(p.hold_time, 0.0, 2.5))
+    return "hold_time must be between 0 (never) and 2.5 seconds (as long "
+           "as an unseen track is kept)";
   if ((p.k1 != 0.0 || p.k2 != 0.0) && !(p.hfov > 0.0))
     return "k1 and k2 need hfov: the focal length that normalises the "
            "image coordinates comes from it";
@@ -487,6 +490,7 @@ void reldisp_params_init_defaults(ReldispParams *params) {
   params->k2 = 0.0;
   params->min_confidence = 0.2;
   params->estimate_vertical_offset = 1;
+  params->hold_time = 0.5;
 }
 
 ReldispStatus reldisp_params_validate(const ReldispParams *params,

@@ -11,6 +11,7 @@ reldisp_core_sources = files(
   'noise-estimate.cpp',
   'objects.cpp',
   'object-finding.cpp',
+  'object-hold.cpp',
   'object-tracker.cpp',
   'time-offset.cpp',
   'lens.cpp',

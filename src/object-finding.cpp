@@ -625,6 +625,9 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
     withhold_if_doubtful(p, width, evidence[k], o);
     o.confidence = reldisp::confidence_of(o, evidence[k]);
   }
+  const uint32_t found = n;
+  n = f.tracker.hold(p, width, result->objects, n, RELDISP_MAX_OBJECTS);
+  for (uint32_t k = found; k < n; k++) pieces_left[k] = pieces_right[k] = 0;
   // Nearest valid first; the pieces follow their objects.
   int order[RELDISP_MAX_OBJECTS];
   for (uint32_t k = 0; k < n; k++) order[k] = static_cast<int>(k);

@@ -316,6 +316,11 @@ std::vector<int> ObjectTracker::associate(
       const double shared_fraction =
           shared / std::max(1.0, std::min(m.w, t.width));
       if (dx > gate_x && shared_fraction < kMinimumSharedColumns) continue;
+      // Nor on other rows: a tape crossing above a waving arm, sharing its
+      // columns, is another mover.
+      const double shared_rows = std::min(m.y + m.h / 2, t.y + t.height / 2) -
+                                 std::max(m.y - m.h / 2, t.y - t.height / 2);
+      if (shared_rows <= 0.0) continue;
       // The best match shares most of both boxes, so that a sliver of a
       // mover does not take its id from the rest of it.
       double cost =
@@ -606,6 +611,8 @@ int64_t ObjectTracker::update(const ReldispParams &params, int width,
   have_time_ = timestamp >= 0;
   last_time_ = timestamp;
 
+  last_dt_ = ft.dt;
+  clock_ += ft.dt;
   predict(ft.dt);
   // Where each object is.
   std::vector<Measure> measures(n_objects);

@@ -64,8 +64,16 @@ class ObjectTracker {
                  const ExposureTimes &times, ReldispObject *objects,
                  const bool *doubtful, uint32_t n_objects,
                  ReldispAlignment &alignment);
+  // Once the frame's pairs are final: each valid object becomes its
+  // track's last measurement; an invalid object, and a track that no
+  // object took, whose last measurement still stands is held
+  // (ReldispObject.held), the latter added at objects[n] while there is
+  // room (capacity).  Returns the number of objects.
+  uint32_t hold(const ReldispParams &params, int frame_width,
+                ReldispObject *objects, uint32_t n, uint32_t capacity);
 
  private:
+  static constexpr int kRestSamples = 8;
   // One view's extremities of a track as last seen, and their mean speed
   // over the last frame: what moves a view's extremities to the other
   // view's instant.
@@ -97,6 +105,16 @@ class ObjectTracker {
     bool has_disparity;
     EdgeMotion edges[2];  // per camera
     OneEuroFilter smoother;
+    // Its last valid object, and the time (s) and frames since.
+    ReldispObject measured;
+    bool has_measured;
+    double unmeasured_seconds;
+    uint32_t unmeasured_frames;
+    // The left box centres (px) of its last measurements and when
+    // (clock_, s), a ring: whether it was at rest.
+    double measured_x[kRestSamples];
+    double measured_at[kRestSamples];
+    uint32_t measurements;
   };
   // Where an object is in the left view, and its disparity (the boxes'
   // when it is not valid).
@@ -113,6 +131,15 @@ class ObjectTracker {
     double skew, largest_skew, stamped_mean;
   };
   void predict(double dt);
+  // Track t's last measurement is added to its ring.
+  void record_measurement(Track &t, const ReldispObject &o) const;
+  // Whether track t's last measurement still stands for it: recent, the
+  // mover at rest away from the sides of the picture and its depth steady
+  // since, and no valid object of the frame over most of box (the left
+  // view's).
+  bool still_holds(const ReldispParams &params, int frame_width, const Track &t,
+                   const ReldispCameraMotion &box, const ReldispObject *objects,
+                   uint32_t n) const;
   // Each object's track (an index in tracks_; new tracks are added for
   // objects no track takes).  An object that jumped in depth off a settled
   // track, and took no long-lived track of its own depth, is refused for
@@ -151,6 +178,8 @@ class ObjectTracker {
   uint32_t next_id_ = 1;
   bool have_time_ = false;
   int64_t last_time_ = 0;
+  double last_dt_ = 0.0;  // s: the last frame's
+  double clock_ = 0.0;    // s: the frames' times summed
   // Recent vertical offsets of objects' edges, kVerticalWindow of them.
   struct EdgeOffsets {
     std::vector<double> ring;

@@ -165,6 +165,12 @@ typedef struct
    * slightly different heights need no setting.  Off, vertical_offset is
    * used as it is (set or locked by the user). */
   int estimate_vertical_offset;
+  /* An object measured before and not this frame (it stopped, or its pairs
+   * were refused) is held: reported, not valid, with its last measurement
+   * (ReldispObject.held), for at most this long (s, up to 2.5, as long as
+   * an unseen track is kept; 0 = never), while it
+   * was at rest, its depth steady, and no valid object covers it. */
+  double hold_time;
 } ReldispParams;
 
 typedef struct
@@ -259,6 +265,12 @@ typedef struct
    * mover the pictures show at its own depth) has right_region -1. */
   int left_region;
   int right_region;
+  /* Frames since the object was last measured (0: valid, or never
+   * measured).  A held object (held > 0, ReldispParams.hold_time) is not
+   * valid; its disparity, relative_distance and distance are its last
+   * measurement's, and so are its boxes where none of its motion was seen
+   * this frame; raw_disparity and confidence are 0. */
+  uint32_t held;
 } ReldispObject;
 
 /* Running estimates of how the two cameras are mounted, from the objects

@@ -69,7 +69,13 @@ gst_reldisp_annotate_view (const ReldispCanvas * canvas,
           height, object->rightmost_valid ? COLOUR_VALID : COLOUR_INVALID,
           thickness);
     }
-    if (!object->valid)
+    if (object->held && has_distance && isfinite (object->distance))
+      g_snprintf (label, sizeof (label), "#%u held %.2fm", object->id,
+          object->distance);
+    else if (object->held)
+      g_snprintf (label, sizeof (label), "#%u held %.1fpx", object->id,
+          object->disparity);
+    else if (!object->valid)
       g_snprintf (label, sizeof (label), "#%u", object->id);
     else if (has_distance && isfinite (object->distance))
       g_snprintf (label, sizeof (label), "#%u %.2fm", object->id,

@@ -61,10 +61,14 @@ object_of_result (const ReldispObject * o, gboolean has_distance,
   out->leftmost_disparity = o->leftmost_disparity;
   out->rightmost_disparity = o->rightmost_disparity;
   out->vertical_offset = o->vertical_offset;
+  out->held = o->held;
   if (o->valid) {
-    out->disparity = o->disparity;
     out->raw_disparity = o->raw_disparity;
     out->confidence = o->confidence;
+  }
+  /* A held object's depth is its last measurement's. */
+  if (o->valid || o->held) {
+    out->disparity = o->disparity;
     out->relative_distance = o->relative_distance;
     if (has_distance)
       out->distance = o->distance;
@@ -108,7 +112,8 @@ set_object_fields (GstStructure * s, const GstRelDispObject * o,
       "leftmost-disparity", G_TYPE_DOUBLE, o->leftmost_disparity,
       "rightmost-disparity", G_TYPE_DOUBLE, o->rightmost_disparity,
       "relative-distance", G_TYPE_DOUBLE, o->relative_distance,
-      "vertical-offset", G_TYPE_DOUBLE, o->vertical_offset, NULL);
+      "vertical-offset", G_TYPE_DOUBLE, o->vertical_offset,
+      "held", G_TYPE_UINT, o->held, NULL);
   if (has_distance)
     gst_structure_set (s, "distance", G_TYPE_DOUBLE, o->distance, NULL);
 }

@@ -67,7 +67,11 @@
  *   both cameras, nearest valid first, each with `id`, `age`, `valid`,
  *   `disparity`, `raw-disparity`, `confidence`, the extremity fields,
  *   `relative-distance`, `distance` (when known), `vertical-offset`,
- *   `left-box` and `right-box`
+ *   `held`, `left-box` and `right-box`
+ * - `held` (guint): frames since the object was last measured, 0 when it
+ *   is measured in this frame: a held object (#GstRelDisp:hold-time) is
+ *   not valid, and its `disparity` and `distance` are its last
+ *   measurement's
  * - `left-unmatched`, `right-unmatched` (guint): moving regions of one
  *   camera that nothing in the other matched
  * - `vertical-offset-estimate`, `far-disparity` (gdouble): running
@@ -160,7 +164,8 @@ enum
   PROP_K1,
   PROP_K2,
   PROP_MIN_CONFIDENCE,
-  PROP_LAST_CORE = PROP_MIN_CONFIDENCE,
+  PROP_HOLD_TIME,
+  PROP_LAST_CORE = PROP_HOLD_TIME,
   /* The element's own. */
   PROP_OUTPUT,
   PROP_ANNOTATE,
@@ -447,6 +452,23 @@ static const CoreProperty core_properties[] = {
         "Objects measured with less confidence (0..1) are not valid "
         "(0 = report every object)", G_TYPE_DOUBLE, FIELD (min_confidence),
       0.0, 1.0, TRUE},
+  /**
+   * GstRelDisp:hold-time:
+   *
+   * An object measured before and not in this frame (a waving arm at the
+   * turn of its wave, a mover that stopped, pairs refused for a frame) is
+   * still listed for up to this many seconds, with `held` counting the
+   * frames since its measurement: not valid, its `disparity` and
+   * `distance` those of its last measurement.  Only a mover that stayed in
+   * place away from the sides of the picture, whose depth was steady and
+   * where no valid object now moves, is held.  At most 2.5 s, as long as
+   * an unseen object's id is kept; 0 drops an object as soon as it is not
+   * measured.
+   */
+  {PROP_HOLD_TIME, "hold-time", "Hold time",
+        "Seconds an object no longer measured is still listed with its last "
+        "measurement, not valid (0 = never)", G_TYPE_DOUBLE,
+      FIELD (hold_time), 0.0, 2.5, TRUE},
 };
 
 #undef FIELD

@@ -37,7 +37,8 @@ check_suites = {
   ]],
   'reldisp-objects' : ['elements/reldisp-objects.c', [
     'test_two_objects_in_message_and_meta', 'test_max_objects_and_paper_mode',
-    'test_min_confidence', 'test_calibrate_signal', 'test_vertical_offset_estimate',
+    'test_min_confidence', 'test_hold_time', 'test_calibrate_signal',
+    'test_vertical_offset_estimate',
     'test_disparity_range_contradiction',
   ]],
 }

@@ -68,11 +68,13 @@ int main(int argc, char **argv) {
       "%s, %.0f s at 640x480, noise %.1f, right view %.1f px lower: %d "
       "frames, %.2f valid objects a frame\n"
       "pairs %d: %d off > 1 px (%.2f %%), %d off > 5 px\n"
-      "objects %d: %d off > 1 px, %d off > 5 px\n",
+      "objects %d: %d off > 1 px, %d off > 5 px\n"
+      "held objects %d: %d off > 1 px, %d off > 5 px\n",
       kScenarioNames[scenario], seconds, noise, vertical_shift, t.frames,
       t.objects_per_frame(), t.pairs, t.off_1px,
       t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0, t.off_5px, t.valid_objects,
-      t.objects_off_1px, t.objects_off_5px);
+      t.objects_off_1px, t.objects_off_5px, t.held_objects, t.held_off_1px,
+      t.held_off_5px);
   std::printf("valid objects by confidence (min-confidence %.2f):\n",
               params.min_confidence);
   for (int bin = 0; bin < pair_check::Tally::kConfidenceBins; bin++) {
@@ -103,6 +105,9 @@ int main(int argc, char **argv) {
         why[pair_check::Tally::kOwnOtherDepth],
         why[pair_check::Tally::kWithinWider], why[pair_check::Tally::kPartly],
         why[pair_check::Tally::kInNone]);
+    if (t.held[k])
+      std::printf("  held at its depth in %d of the %d others\n", t.held[k],
+                  t.visible[k] - t.measured[k]);
     if (t.still[k])
       std::printf(
           "  its extremities still (< %.0f px since the reference) in %d of "

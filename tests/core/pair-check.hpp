@@ -91,6 +91,14 @@ struct Tally {
   // of them the frames it was measured in all the same.
   int still[RELDISP_SCENE_MAX_FIGURES] = {};
   int measured_still[RELDISP_SCENE_MAX_FIGURES] = {};
+  // Of the frames it was not measured in, those in which a held object
+  // (ReldispObject.held) over its columns read its depth.
+  int held[RELDISP_SCENE_MAX_FIGURES] = {};
+  // Held objects, and those whose disparity is this far from every
+  // figure in their columns: a depth held past its mover.
+  int held_objects = 0;
+  int held_off_1px = 0;
+  int held_off_5px = 0;
   int valid_objects = 0;
   // Valid objects whose disparity (this frame's, not smoothed) is this far
   // from every figure in their columns.
@@ -169,6 +177,17 @@ inline const ReldispObject *measuring_object(const ReldispResult &r,
   return nullptr;
 }
 
+// Whether a held object over most of figure f's columns reads its depth.
+inline bool held_at_depth(const ReldispResult &r, const ReldispFigureTruth &f) {
+  for (uint32_t k = 0; k < r.n_objects; k++) {
+    const ReldispObject &o = r.objects[k];
+    if (o.held && mostly_figure(f, o) &&
+        std::fabs(o.disparity - f.disparity) <= 1.0)
+      return true;
+  }
+  return false;
+}
+
 // Why figure f, whose own object (object_of) is o or none, was not
 // measured.
 inline Tally::Unmeasured unmeasured_why(const ReldispResult &r,
@@ -190,6 +209,12 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
   tally.frames++;
   for (uint32_t k = 0; k < r.n_objects; k++) {
     const ReldispObject &o = r.objects[k];
+    if (o.held) {
+      const double e = object_error(truths, o.left.x0, o.left.x1, o.disparity);
+      tally.held_objects++;
+      tally.held_off_1px += e > 1.0;
+      tally.held_off_5px += e > 5.0;
+    }
     if (!o.valid) continue;
     tally.valid_objects++;
     tally.least_confidence = std::min(tally.least_confidence, o.confidence);
@@ -221,6 +246,7 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
       tally.measured_still[k] += still;
       continue;
     }
+    tally.held[k] += held_at_depth(r, f);
     tally.unmeasured[k][unmeasured_why(r, f, object_of(r, f))]++;
   }
 }

@@ -194,6 +194,8 @@ void test_params_defaults_and_validation() {
       {"hfov", [](ReldispParams &q) { q.hfov = -5.0; }},
       {"disparity_offset", [](ReldispParams &q) { q.disparity_offset = NAN; }},
       {"max_frame_gap_ns", [](ReldispParams &q) { q.max_frame_gap_ns = -1; }},
+      {"hold_time", [](ReldispParams &q) { q.hold_time = -0.1; }},
+      {"hold_time", [](ReldispParams &q) { q.hold_time = 2.6; }},
   };
   for (const Case &c : cases) {
     ReldispParams bad = p;

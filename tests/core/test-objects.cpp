@@ -548,7 +548,8 @@ struct FilledFrame {
 // Each frame drawn on a flat picture and analysed in turn, 30 a second,
 // after a first frame with nothing on it; the results of all but that one.
 std::vector<ReldispResult> analyse_frames(
-    const std::vector<FilledFrame> &frames) {
+    const std::vector<FilledFrame> &frames,
+    const ReldispParams &p = analyzer_params()) {
   const int w = 320, h = 200;
   synthetic::Image flat(w, h);
   synthetic::render(flat, nullptr, 60, {0, 0, 0, 0}, nullptr, 0);
@@ -560,7 +561,6 @@ std::vector<ReldispResult> analyse_frames(
           im.row(y)[x] = f.texture || f.waves ? textured(f, x, y) : f.level;
     return im;
   };
-  ReldispParams p = analyzer_params();
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, nullptr);
   g_assert_nonnull(a);
   ReldispResult r;
@@ -1004,6 +1004,77 @@ void test_pairs_agree_within_a_pixel() {
   g_assert_true(reldisp::too_far_apart(30.0, 27.5));
 }
 
+// A textured block at disparity 10 that steps back and forth in place
+// for `moving` frames (or walks across at 8 px a frame), then stands
+// still for `still` frames.
+std::vector<FilledFrame> pausing_mover(int moving, int still, bool walks) {
+  std::vector<FilledFrame> out;
+  int x = 140;
+  for (int i = 0; i < moving + still; i++) {
+    if (i < moving) x = walks ? 40 + 8 * i : 140 + 4 * (i % 2);
+    Fill left{x, x + 30, 60, 140, 120, 7};
+    Fill right{x - 10, x + 20, 60, 140, 120, 7};
+    out.push_back({{left}, {right}});
+  }
+  return out;
+}
+
+// A mover that stops where it was measured (a waving arm at the turn of
+// its wave, whose two differenced frames show it in one place) is held:
+// listed, not valid, at its measured depth and id, for hold_time; one
+// that was walking across is not, and with hold_time 0 nothing is.
+void test_held_through_a_pause() {
+  constexpr int kMoving = 12, kStill = 30;
+  ReldispParams p = analyzer_params();
+  const int hold_frames = static_cast<int>(p.hold_time * 30.0);
+  g_assert_cmpint(hold_frames, >, 2);
+  const std::vector<ReldispResult> held =
+      analyse_frames(pausing_mover(kMoving, kStill, false), p);
+  const ReldispResult &last_measured = held[kMoving - 1];
+  g_assert_cmpuint(last_measured.n_objects, ==, 1);
+  g_assert_true(last_measured.objects[0].valid);
+  g_assert_cmpuint(last_measured.objects[0].held, ==, 0);
+  const uint32_t id = last_measured.objects[0].id;
+  // The difference of the first still frame still shows the last step.
+  int held_frames = 0;
+  for (int i = kMoving + 1; i < kMoving + kStill; i++) {
+    const ReldispResult &r = held[i];
+    for (uint32_t k = 0; k < r.n_objects; k++)
+      g_assert_false(r.objects[k].valid);
+    if (r.n_objects == 0) continue;
+    g_assert_cmpuint(r.n_objects, ==, 1);
+    const ReldispObject &o = r.objects[0];
+    g_assert_cmpuint(o.id, ==, id);
+    g_assert_cmpuint(o.held, >, 0);
+    g_assert_cmpfloat_with_epsilon(o.disparity, 10.0, 0.5);
+    g_assert_true(std::isfinite(o.relative_distance));
+    g_assert_cmpfloat(o.confidence, ==, 0.0);
+    held_frames++;
+  }
+  g_test_message("held in %d frames, hold_time %d frames", held_frames,
+                 hold_frames);
+  // Held from the first frame without its measurement to hold_time, within
+  // a frame either way.
+  g_assert_cmpint(std::abs(held_frames - hold_frames), <=, 2);
+  for (int i = kMoving + hold_frames + 3; i < kMoving + kStill; i++)
+    g_assert_cmpuint(held[i].n_objects, ==, 0);
+
+  const std::vector<ReldispResult> walked =
+      analyse_frames(pausing_mover(kMoving, kStill, true), p);
+  g_assert_true(walked[kMoving - 1].n_objects == 1 &&
+                walked[kMoving - 1].objects[0].valid);
+  for (int i = kMoving + 1; i < kMoving + kStill; i++)
+    g_assert_cmpuint(walked[i].n_objects, ==, 0);
+
+  p.hold_time = 0.0;
+  const std::vector<ReldispResult> dropped =
+      analyse_frames(pausing_mover(kMoving, kStill, false), p);
+  g_assert_true(dropped[kMoving - 1].n_objects == 1 &&
+                dropped[kMoving - 1].objects[0].valid);
+  for (int i = kMoving + 1; i < kMoving + kStill; i++)
+    g_assert_cmpuint(dropped[i].n_objects, ==, 0);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -1033,6 +1104,7 @@ int main(int argc, char **argv) {
                   test_agreeing_pair_placed_further_dropped);
   g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
   g_test_add_func("/objects/depth-jump-refused", test_depth_jump_refused);
+  g_test_add_func("/objects/held-through-a-pause", test_held_through_a_pause);
   g_test_add_func("/objects/pairs-agree-within-a-pixel",
                   test_pairs_agree_within_a_pixel);
   g_test_add_func("/objects/ambiguous-partner-refused",

@@ -102,6 +102,8 @@ def pipeline(path, decoder, shift, views=None):
 def measure(description, shift, offset):
     frames = objects = pairs = off = gross = 0
     estimated = estimate_off = 0
+    # Held objects (not measured this frame, listed at their last depth).
+    held = held_off = held_gross = 0
     worst = []
     for s in element_messages(description):
         if s.get_name() != "reldisp" or s.get_value("state") != "analysed":
@@ -112,6 +114,11 @@ def measure(description, shift, offset):
             estimate_off += abs(s.get_value("vertical-offset-estimate")
                                 - offset) > ESTIMATE_WITHIN_PX
         for o in s.get_value("objects") or []:
+            if o.get_value("held"):
+                error = abs(o.get_value("disparity") - shift)
+                held += 1
+                held_off += error > WITHIN_PX
+                held_gross += error > GROSS_PX
             if not o.get_value("valid"):
                 continue
             objects += 1
@@ -126,7 +133,8 @@ def measure(description, shift, offset):
                     worst.append((round(error, 1), frames, side))
     return {"frames": frames, "objects": objects, "pairs": pairs,
             "off": off, "gross": gross, "worst": sorted(worst)[-5:],
-            "estimated": estimated, "estimate_off": estimate_off}
+            "estimated": estimated, "estimate_off": estimate_off,
+            "held": held, "held_off": held_off, "held_gross": held_gross}
 
 
 def main():
@@ -156,7 +164,9 @@ def main():
           f"({100 * within:.2f} % within), {m['gross']} by > {GROSS_PX:g} px;"
           f" worst {m['worst']}; vertical offset estimated in "
           f"{m['estimated']} frames, {m['estimate_off']} more than "
-          f"{ESTIMATE_WITHIN_PX:g} px from {offset:g}", flush=True)
+          f"{ESTIMATE_WITHIN_PX:g} px from {offset:g}; {m['held']} held "
+          f"objects, {m['held_off']} off by > {WITHIN_PX:g} px, "
+          f"{m['held_gross']} by > {GROSS_PX:g} px", flush=True)
     if paper:
         sys.exit(0 if m["pairs"] > 0 else "FAILED: no pair measured")
     good = True
@@ -170,6 +180,10 @@ def main():
         good = False
     if m["gross"]:
         print(f"FAILED: {m['gross']} pairs off by more than {GROSS_PX:g} px")
+        good = False
+    if m["held_gross"]:
+        print(f"FAILED: {m['held_gross']} held objects off by more than "
+              f"{GROSS_PX:g} px")
         good = False
     share = SHARE_WITHIN_UNEQUAL if variant else SHARE_WITHIN
     if within < share:

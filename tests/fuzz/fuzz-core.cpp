@@ -124,6 +124,7 @@ void fuzz_analyzer(Stream &s) {
     p.smoothing = wild(s, 0, 70);
     p.smoothing_beta = wild(s, 0, 120);
     p.min_confidence = wild(s, -0.2, 1.2);
+    p.hold_time = wild(s, -1, 3);
   }
   const char *why = nullptr;
   ReldispAnalyzer *a = reldisp_analyzer_new(&p, &why);

@@ -64,6 +64,10 @@ typedef struct _GstRelDispMeta GstRelDispMeta;
  *   two regions' agreement as one thing, times how well the extremity pairs
  *   are borne out (by each other, or by the pictures at each extremity),
  *   times 0.7 with one valid pair
+ * @held: frames since the object was last measured (0 when measured in this
+ *   frame, or never).  A held object is not valid; its @disparity,
+ *   @relative_distance and @distance are those of its last measurement
+ *   (the element's hold-time).
  *
  * One moving object seen by both cameras.
  */
@@ -84,6 +88,7 @@ typedef struct
   gdouble left_box[4];
   gdouble right_box[4];
   gdouble confidence;
+  guint held;
 } GstRelDispObject;
 
 /**

@@ -50,6 +50,10 @@ typedef struct
   guint listed;
   guint valid;
   gdouble least_valid_confidence;
+  /* Held objects listed (held > 0), and whether each was not valid, with
+   * a depth and no confidence. */
+  guint held;
+  gboolean held_ok;
 } ObjectsSeen;
 
 static void
@@ -57,6 +61,7 @@ objects_seen_init (ObjectsSeen * seen)
 {
   memset (seen, 0, sizeof (*seen));
   seen->fields_ok = TRUE;
+  seen->held_ok = TRUE;
   /* Above any confidence. */
   seen->least_valid_confidence = 2.0;
 }
@@ -79,8 +84,8 @@ count_objects (const GstStructure * s, gpointer data)
     const GstStructure *o =
         gst_value_get_structure (gst_value_list_get_value (list, i));
     gboolean ok = FALSE;
-    guint id;
-    gdouble d, raw, confidence = -1.0;
+    guint id, held = 0;
+    gdouble d, raw, confidence = -1.0, distance = 0.0;
 
     fail_unless (gst_structure_has_name (o, "object"));
     seen->fields_ok &= gst_structure_get_uint (o, "id", &id) &&
@@ -88,10 +93,16 @@ count_objects (const GstStructure * s, gpointer data)
         gst_structure_get_double (o, "raw-disparity", &raw) &&
         gst_structure_get_double (o, "confidence", &confidence) &&
         gst_structure_get_boolean (o, "valid", &ok) &&
+        gst_structure_get_uint (o, "held", &held) &&
         gst_structure_has_field (o, "left-box") &&
         gst_structure_has_field (o, "right-box") &&
-        gst_structure_has_field (o, "distance");
+        gst_structure_get_double (o, "distance", &distance);
     valid += ok;
+    if (held) {
+      seen->held++;
+      seen->held_ok &= !ok && confidence == 0.0 && d > 0.0 &&
+          isfinite (distance) && distance > 0.0;
+    }
     seen->listed++;
     if (ok)
       seen->least_valid_confidence =
@@ -107,7 +118,7 @@ count_objects (const GstStructure * s, gpointer data)
       fail_unless (gst_structure_get_uint (s, "id", &top_id));
       fail_unless_equals_int (top_id, id);
       fail_unless (gst_structure_get_double (s, "disparity", &top_d));
-      fail_unless_equals_float (top_d, ok ? d : 0.0);
+      fail_unless_equals_float (top_d, ok || held ? d : 0.0);
     }
     if (i < 2 && ok)
       seen->ids[i] = id;
@@ -227,6 +238,65 @@ GST_START_TEST (test_min_confidence)
   fail_unless (seen[0].least_valid_confidence < levels[1]);
   fail_unless (seen[1].valid < seen[0].valid);
   fail_unless (seen[1].listed > seen[1].valid);
+}
+
+GST_END_TEST;
+
+/* Held objects (a waving arm at the turn of its wave, the far figure of
+ * the crowd) are listed, not valid, at a depth and a distance, as many in
+ * the meta as in the messages; with hold-time=0 none is. */
+static GstPadProbeReturn
+count_held_in_meta (G_GNUC_UNUSED GstPad * pad, GstPadProbeInfo * info,
+    gpointer data)
+{
+  GstRelDispMeta *meta =
+      gst_buffer_get_reldisp_meta (GST_PAD_PROBE_INFO_BUFFER (info));
+  guint *held = data;
+  guint i;
+
+  fail_unless (meta != NULL);
+  for (i = 0; i < gst_reldisp_meta_get_n_objects (meta); i++) {
+    const GstRelDispObject *o = gst_reldisp_meta_get_object (meta, i);
+
+    if (!o->held)
+      continue;
+    (*held)++;
+    fail_unless (!o->valid && o->disparity > 0.0 && isfinite (o->distance));
+  }
+  return GST_PAD_PROBE_OK;
+}
+
+GST_START_TEST (test_hold_time)
+{
+  const gchar *extras[] = { "", "hold-time=0" };
+  guint k;
+
+  for (k = 0; k < G_N_ELEMENTS (extras); k++) {
+    gchar *desc = stereo_pipeline ("crowd", "noise=1", 150, extras[k]);
+    GstElement *pipeline = gst_parse_launch (desc, NULL);
+    GstElement *sink = gst_bin_get_by_name (GST_BIN (pipeline), "sink");
+    GstPad *pad = gst_element_get_static_pad (sink, "sink");
+    ObjectsSeen seen;
+    guint held_in_meta = 0;
+
+    objects_seen_init (&seen);
+    gst_pad_add_probe (pad, GST_PAD_PROBE_TYPE_BUFFER, count_held_in_meta,
+        &held_in_meta, NULL);
+    run_pipeline (pipeline, count_objects, &seen);
+    GST_INFO ("%s: %u held of %u listed, %u in the meta", extras[k],
+        seen.held, seen.listed, held_in_meta);
+    fail_unless (seen.fields_ok);
+    fail_unless (seen.held_ok);
+    fail_unless_equals_int (held_in_meta, seen.held);
+    if (k == 0)
+      fail_unless (seen.held >= 10, "%u held", seen.held);
+    else
+      fail_unless_equals_int (seen.held, 0);
+    gst_object_unref (pad);
+    gst_object_unref (sink);
+    gst_object_unref (pipeline);
+    g_free (desc);
+  }
 }
 
 GST_END_TEST;
@@ -453,6 +523,7 @@ reldisp_objects_suite (void)
   tcase_add_test (tc, test_two_objects_in_message_and_meta);
   tcase_add_test (tc, test_max_objects_and_paper_mode);
   tcase_add_test (tc, test_min_confidence);
+  tcase_add_test (tc, test_hold_time);
   tcase_add_test (tc, test_calibrate_signal);
   tcase_add_test (tc, test_vertical_offset_estimate);
   tcase_add_test (tc, test_disparity_range_contradiction);
