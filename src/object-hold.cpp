@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "object-tracker.hpp"
 
@@ -13,11 +14,16 @@ namespace reldisp {
 
 namespace {
 
-// A held mover was at rest: its measured box centres over the last
-// kRestSeconds (at least kRestMeasurements of them) within this many px,
-// or this fraction of its width.
+// A held mover stayed in place: its objects' box centres over the last
+// kRestSeconds it was seen lie within this many px, or this fraction of
+// its width; there are at least kRestMeasurements of them, spanning at
+// least kRestSpanSeconds (a walker's objects a frame apart lie close),
+// in at least kRestDensity of its frames (a track that took a walker's
+// back and, 0.4 s later, its front saw them in one place).
 constexpr double kRestSeconds = 0.5;
 constexpr uint32_t kRestMeasurements = 3;
+constexpr double kRestSpanSeconds = 0.25;
+constexpr double kRestDensity = 0.5;
 constexpr double kHeldDriftPixels = 16.0;
 constexpr double kHeldDriftFraction = 0.5;
 // Nor its depth by more than this (px), by the speed of its disparity.
@@ -50,12 +56,11 @@ void carry_depth(const ReldispObject &measured, uint32_t frames,
 
 }  // namespace
 
-void ObjectTracker::record_measurement(Track &t, const ReldispObject &o) const {
-  t.measured = o;
-  const int next = static_cast<int>(t.measurements % kRestSamples);
-  t.measured_x[next] = 0.5 * (o.left.x0 + o.left.x1);
-  t.measured_at[next] = clock_;
-  t.measurements++;
+void ObjectTracker::record_sighting(Track &t, const ReldispObject &o) const {
+  const int next = static_cast<int>(t.sightings % kRestSamples);
+  t.seen_x[next] = 0.5 * (o.left.x0 + o.left.x1);
+  t.seen_at[next] = clock_;
+  t.sightings++;
 }
 
 bool ObjectTracker::still_holds(const ReldispParams &params, int frame_width,
@@ -74,24 +79,38 @@ bool ObjectTracker::still_holds(const ReldispParams &params, int frame_width,
   if (std::min(l.x0, r.x0) < reach ||
       std::max(l.x1, r.x1) > frame_width - reach)
     return false;
-  const uint32_t recorded = std::min<uint32_t>(t.measurements, kRestSamples);
-  const int last = static_cast<int>((t.measurements - 1) % kRestSamples);
-  double lowest = t.measured_x[last], highest = lowest;
+  const uint32_t recorded = std::min<uint32_t>(t.sightings, kRestSamples);
+  const int last = static_cast<int>((t.sightings - 1) % kRestSamples);
+  double lowest = t.seen_x[last], highest = lowest;
   uint32_t recent = 0;
+  double span = 0.0;
   for (uint32_t k = 0; k < recorded; k++) {
-    if (t.measured_at[last] - t.measured_at[k] > kRestSeconds) continue;
-    lowest = std::min(lowest, t.measured_x[k]);
-    highest = std::max(highest, t.measured_x[k]);
+    const double before = t.seen_at[last] - t.seen_at[k];
+    if (before > kRestSeconds) continue;
+    lowest = std::min(lowest, t.seen_x[k]);
+    highest = std::max(highest, t.seen_x[k]);
+    span = std::max(span, before);
     recent++;
   }
-  if (recent < kRestMeasurements || highest - lowest > drift) return false;
+  const double frames = span / std::max(last_dt_, 1e-3) + 1.0;
+  if (recent < kRestMeasurements || span < kRestSpanSeconds ||
+      recent < kRestDensity * frames || highest - lowest > drift)
+    return false;
   if (std::fabs(t.disparity_speed) * since > kHeldDepthPixels) return false;
   if (box.x1 - box.x0 > (1.0 + kHeldWidening) * width + drift) return false;
   const double area = (box.x1 - box.x0) * (box.y1 - box.y0);
-  for (uint32_t k = 0; k < n; k++)
-    if (objects[k].valid &&
-        area_shared(objects[k].left, box) > kCoveredFraction * area)
+  for (uint32_t k = 0; k < n; k++) {
+    const ReldispObject &o = objects[k];
+    if (!o.valid) continue;
+    const double shared = area_shared(o.left, box);
+    // Over part of it at its depth: the same mover, measured under
+    // another track.
+    if (shared > kCoveredFraction * area ||
+        (shared > 0.0 &&
+         std::fabs(o.raw_disparity - t.measured.raw_disparity) <=
+             kHeldDepthPixels))
       return false;
+  }
   return true;
 }
 
@@ -99,12 +118,20 @@ uint32_t ObjectTracker::hold(const ReldispParams &params, int frame_width,
                              ReldispObject *objects, uint32_t n,
                              uint32_t capacity) {
   const uint32_t found = n;
+  // The tracks that may be held, each with its object of this frame (an
+  // invalid one) or none.
+  struct Candidate {
+    Track *track;
+    ReldispObject *own;
+  };
+  std::vector<Candidate> candidates;
   for (Track &t : tracks_) {
     ReldispObject *own = nullptr;
     for (uint32_t k = 0; k < found; k++)
       if (objects[k].id == t.id) own = &objects[k];
+    if (own) record_sighting(t, *own);
     if (own && own->valid) {
-      record_measurement(t, *own);
+      t.measured = *own;
       t.has_measured = true;
       t.unmeasured_seconds = 0.0;
       t.unmeasured_frames = 0;
@@ -113,14 +140,32 @@ uint32_t ObjectTracker::hold(const ReldispParams &params, int frame_width,
     if (!t.has_measured) continue;
     t.unmeasured_seconds += last_dt_;
     t.unmeasured_frames++;
-    if (own) {
-      if (still_holds(params, frame_width, t, own->left, objects, found))
-        carry_depth(t.measured, t.unmeasured_frames, *own);
+    candidates.push_back({&t, own});
+  }
+  // The latest measurement first: a mover measured again under another
+  // track (its pieces moving differently) is held once, by the newest.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate &a, const Candidate &b) {
+                     return a.track->unmeasured_seconds <
+                            b.track->unmeasured_seconds;
+                   });
+  std::vector<ReldispCameraMotion> held_boxes;
+  for (const Candidate &c : candidates) {
+    const Track &t = *c.track;
+    const ReldispCameraMotion &box = c.own ? c.own->left : t.measured.left;
+    if ((!c.own && n >= capacity) ||
+        !still_holds(params, frame_width, t, box, objects, found))
+      continue;
+    if (std::any_of(held_boxes.begin(), held_boxes.end(),
+                    [&box](const ReldispCameraMotion &b) {
+                      return area_shared(b, box) > 0.0;
+                    }))
+      continue;
+    held_boxes.push_back(box);
+    if (c.own) {
+      carry_depth(t.measured, t.unmeasured_frames, *c.own);
       continue;
     }
-    if (n >= capacity ||
-        !still_holds(params, frame_width, t, t.measured.left, objects, found))
-      continue;
     // Unseen: where it was measured.
     ReldispObject &o = objects[n++];
     o = t.measured;

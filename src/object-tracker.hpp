@@ -73,7 +73,7 @@ class ObjectTracker {
                 ReldispObject *objects, uint32_t n, uint32_t capacity);
 
  private:
-  static constexpr int kRestSamples = 8;
+  static constexpr int kRestSamples = 16;
   // One view's extremities of a track as last seen, and their mean speed
   // over the last frame: what moves a view's extremities to the other
   // view's instant.
@@ -110,11 +110,11 @@ class ObjectTracker {
     bool has_measured;
     double unmeasured_seconds;
     uint32_t unmeasured_frames;
-    // The left box centres (px) of its last measurements and when
-    // (clock_, s), a ring: whether it was at rest.
-    double measured_x[kRestSamples];
-    double measured_at[kRestSamples];
-    uint32_t measurements;
+    // The left box centres (px) of its last objects, measured or not,
+    // and when (clock_, s), a ring: whether it stayed in place.
+    double seen_x[kRestSamples];
+    double seen_at[kRestSamples];
+    uint32_t sightings;
   };
   // Where an object is in the left view, and its disparity (the boxes'
   // when it is not valid).
@@ -131,8 +131,8 @@ class ObjectTracker {
     double skew, largest_skew, stamped_mean;
   };
   void predict(double dt);
-  // Track t's last measurement is added to its ring.
-  void record_measurement(Track &t, const ReldispObject &o) const;
+  // Track t's object of this frame o is added to its ring.
+  void record_sighting(Track &t, const ReldispObject &o) const;
   // Whether track t's last measurement still stands for it: recent, the
   // mover at rest away from the sides of the picture and its depth steady
   // since, and no valid object of the frame over most of box (the left

@@ -69,12 +69,12 @@ int main(int argc, char **argv) {
       "frames, %.2f valid objects a frame\n"
       "pairs %d: %d off > 1 px (%.2f %%), %d off > 5 px\n"
       "objects %d: %d off > 1 px, %d off > 5 px\n"
-      "held objects %d: %d off > 1 px, %d off > 5 px\n",
+      "held objects %d: %d off > 1 px, %d off > 5 px, %d over another\n",
       kScenarioNames[scenario], seconds, noise, vertical_shift, t.frames,
       t.objects_per_frame(), t.pairs, t.off_1px,
       t.pairs ? 100.0 * t.off_1px / t.pairs : 0.0, t.off_5px, t.valid_objects,
       t.objects_off_1px, t.objects_off_5px, t.held_objects, t.held_off_1px,
-      t.held_off_5px);
+      t.held_off_5px, t.held_overlaps);
   std::printf("valid objects by confidence (min-confidence %.2f):\n",
               params.min_confidence);
   for (int bin = 0; bin < pair_check::Tally::kConfidenceBins; bin++) {

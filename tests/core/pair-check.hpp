@@ -99,6 +99,9 @@ struct Tally {
   int held_objects = 0;
   int held_off_1px = 0;
   int held_off_5px = 0;
+  // Pairs of held objects of one frame whose left-view boxes overlap: one
+  // mover held twice.
+  int held_overlaps = 0;
   int valid_objects = 0;
   // Valid objects whose disparity (this frame's, not smoothed) is this far
   // from every figure in their columns.
@@ -214,6 +217,12 @@ inline void tally_frame(const ReldispResult &r, const ReldispSceneTruth *truths,
       tally.held_objects++;
       tally.held_off_1px += e > 1.0;
       tally.held_off_5px += e > 5.0;
+      for (uint32_t j = 0; j < k; j++) {
+        const ReldispCameraMotion &a = o.left, &b = r.objects[j].left;
+        tally.held_overlaps += r.objects[j].held &&
+                               std::min(a.x1, b.x1) > std::max(a.x0, b.x0) &&
+                               std::min(a.y1, b.y1) > std::max(a.y0, b.y0);
+      }
     }
     if (!o.valid) continue;
     tally.valid_objects++;

@@ -123,21 +123,24 @@ void test_crowd_figures_measured() {
                   20 * tally.visible[kWavingFigure]);
   // Held objects: the waving figure through the turns of its wave, where
   // the two frames differenced show its arm in one place (measured or held
-  // at its depth in 158 of its 266 frames, 66 measured), and no held
+  // at its depth in 122 of its 266 frames, 66 measured), and no held
   // object more than 5 px from every figure in its columns (a depth held
-  // past its mover: before held movers had to be at rest away from the
-  // sides of the picture, 74 of 1,337).
+  // past its mover: before held movers had to stay in place away from the
+  // sides of the picture, 74 of 1,337), nor two over one another (one arm
+  // held by two tracks: 2 pairs of 181 held objects before a mover was
+  // held only by the track measured last).
   g_test_message(
       "%d held objects: %d off > 1 px, %d off > 5 px; the waving "
       "figure held at its depth in %d frames",
       tally.held_objects, tally.held_off_1px, tally.held_off_5px,
       tally.held[kWavingFigure]);
-  g_assert_cmpint(tally.held_objects, >, 100);
+  g_assert_cmpint(tally.held_objects, >, 50);
   g_assert_cmpint(tally.held_off_5px, ==, 0);
+  g_assert_cmpint(tally.held_overlaps, ==, 0);
   g_assert_cmpint(100 * tally.held_off_1px, <=, tally.held_objects);
   g_assert_cmpint(
       100 * (tally.measured[kWavingFigure] + tally.held[kWavingFigure]), >=,
-      50 * tally.visible[kWavingFigure]);
+      40 * tally.visible[kWavingFigure]);
 }
 
 // At the test source's default noise (2): the far figure's arm tip,

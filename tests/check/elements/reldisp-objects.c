@@ -289,7 +289,7 @@ GST_START_TEST (test_hold_time)
     fail_unless (seen.held_ok);
     fail_unless_equals_int (held_in_meta, seen.held);
     if (k == 0)
-      fail_unless (seen.held >= 10, "%u held", seen.held);
+      fail_unless (seen.held >= 5, "%u held", seen.held);
     else
       fail_unless_equals_int (seen.held, 0);
     gst_object_unref (pad);
