@@ -337,7 +337,15 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
     const RegionMatch &a = matches[k], &b = matches[k + 1];
     double da = 0.0, db = 0.0;
     const bool measured = match_disparity(a, da) && match_disparity(b, db);
-    const double wa = a.left.x1 - a.left.x0, wb = b.left.x1 - b.left.x0;
+    // A region a side of the picture cuts off is no mover's size: beside
+    // the far figure's arm, what the right border cut of two walkers
+    // (99 px) took in the arm 83 px away.
+    auto size_of = [](const RegionMatch &m) {
+      const bool cut = m.left.left_at_border || m.left.right_at_border ||
+                       m.right.left_at_border || m.right.right_at_border;
+      return cut ? 0.0 : m.left.x1 - m.left.x0;
+    };
+    const double wa = size_of(a), wb = size_of(b);
     const double shorter =
         std::max(1.0, std::min(a.left.y1 - a.left.y0, b.left.y1 - b.left.y0));
     const double overlap =

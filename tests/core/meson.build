@@ -22,7 +22,7 @@ core_suites = {
     'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',
     'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
     'sliver-not-paired', 'depth-jump-refused', 'pairs-agree-within-a-pixel',
-    'held-through-a-pause',
+    'held-through-a-pause', 'cut-region-not-a-size',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'cross-both-measured',

@@ -123,7 +123,7 @@ void test_crowd_figures_measured() {
                   20 * tally.visible[kWavingFigure]);
   // Held objects: the waving figure through the turns of its wave, where
   // the two frames differenced show its arm in one place (measured or held
-  // at its depth in 122 of its 266 frames, 66 measured), and no held
+  // at its depth in 123 of its 266 frames, 70 measured), and no held
   // object more than 5 px from every figure in its columns (a depth held
   // past its mover: before held movers had to stay in place away from the
   // sides of the picture, 74 of 1,337), nor two over one another (one arm

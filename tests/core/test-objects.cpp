@@ -1004,6 +1004,36 @@ void test_pairs_agree_within_a_pixel() {
   g_assert_true(reldisp::too_far_apart(30.0, 27.5));
 }
 
+// A small mover beside a wide one that the right border cuts off, at the
+// same depth and on shared rows, 40 px apart: the cut region's width is no
+// mover's size, so the small one is not taken for a piece of it (the far
+// waving figure's arm beside two walkers leaving the crowd's view) and is
+// measured on its own.  Whole, as wide, the same two are one mover's
+// pieces (an arm swung out beside a torso).
+void test_cut_region_not_a_size() {
+  auto analyse = [](int wide_x1) {
+    const Fill small_left{210, 220, 80, 100, 90, 4},
+        wide_left{260, wide_x1, 40, 190, 170, 5};
+    const Fill small_right{205, 215, 80, 100, 90, 4},
+        wide_right{255, wide_x1 - 5, 40, 190, 170, 5};
+    return analyse_fills({small_left, wide_left}, {small_right, wide_right});
+  };
+  const ReldispResult cut = analyse(320);
+  log_objects(cut);
+  const ReldispObject *small = nullptr;
+  for (uint32_t k = 0; k < cut.n_objects; k++)
+    if (cut.objects[k].left.x1 <= 225.0) small = &cut.objects[k];
+  g_assert_nonnull(small);
+  g_assert_true(small->valid);
+  g_assert_cmpfloat_with_epsilon(small->raw_disparity, 5.0, 0.5);
+
+  const ReldispResult whole = analyse(310);
+  log_objects(whole);
+  g_assert_cmpuint(whole.n_objects, ==, 1);
+  g_assert_cmpfloat(whole.objects[0].left.x0, <=, 211.0);
+  g_assert_cmpfloat(whole.objects[0].left.x1, >=, 309.0);
+}
+
 // A textured block at disparity 10 that steps back and forth in place
 // for `moving` frames (or walks across at 8 px a frame), then stands
 // still for `still` frames.
@@ -1105,6 +1135,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
   g_test_add_func("/objects/depth-jump-refused", test_depth_jump_refused);
   g_test_add_func("/objects/held-through-a-pause", test_held_through_a_pause);
+  g_test_add_func("/objects/cut-region-not-a-size", test_cut_region_not_a_size);
   g_test_add_func("/objects/pairs-agree-within-a-pixel",
                   test_pairs_agree_within_a_pixel);
   g_test_add_func("/objects/ambiguous-partner-refused",
