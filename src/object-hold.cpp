@@ -16,12 +16,12 @@ namespace {
 
 // A held mover stayed in place: its objects' box centres over the last
 // kRestSeconds it was seen lie within this many px, or this fraction of
-// its width; there are at least kRestMeasurements of them, spanning at
+// its width; there are at least kRestSightings of them, spanning at
 // least kRestSpanSeconds (a walker's objects a frame apart lie close),
 // in at least kRestDensity of its frames (a track that took a walker's
 // back and, 0.4 s later, its front saw them in one place).
 constexpr double kRestSeconds = 0.5;
-constexpr uint32_t kRestMeasurements = 3;
+constexpr uint32_t kRestSightings = 3;
 constexpr double kRestSpanSeconds = 0.25;
 constexpr double kRestDensity = 0.5;
 constexpr double kHeldDriftPixels = 16.0;
@@ -93,7 +93,7 @@ bool ObjectTracker::still_holds(const ReldispParams &params, int frame_width,
     recent++;
   }
   const double frames = span / std::max(last_dt_, 1e-3) + 1.0;
-  if (recent < kRestMeasurements || span < kRestSpanSeconds ||
+  if (recent < kRestSightings || span < kRestSpanSeconds ||
       recent < kRestDensity * frames || highest - lowest > drift)
     return false;
   if (std::fabs(t.disparity_speed) * since > kHeldDepthPixels) return false;

@@ -12,6 +12,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// How much of two spans, each given by its centre and length, is shared
+// (negative: how far apart they are).
+double shared_span(double centre0, double length0, double centre1,
+                   double length1) {
+  return std::min(centre0 + length0 / 2, centre1 + length1 / 2) -
+         std::max(centre0 - length0 / 2, centre1 - length1 / 2);
+}
+
 // Without timestamps the frames are taken to come at 30 per second.
 constexpr double kDefaultFrameSeconds = 1.0 / 30.0;
 
@@ -311,16 +319,13 @@ std::vector<int> ObjectTracker::associate(
       const double gate_x = std::max(24.0, 0.6 * std::max(m.w, t.width)) +
                             kCoastingReach * width * unseen;
       const double dx = std::fabs(m.x - t.x);
-      const double shared = std::min(m.x + m.w / 2, t.x + t.width / 2) -
-                            std::max(m.x - m.w / 2, t.x - t.width / 2);
+      const double shared = shared_span(m.x, m.w, t.x, t.width);
       const double shared_fraction =
           shared / std::max(1.0, std::min(m.w, t.width));
       if (dx > gate_x && shared_fraction < kMinimumSharedColumns) continue;
       // Nor on other rows: a tape crossing above a waving arm, sharing its
       // columns, is another mover.
-      const double shared_rows = std::min(m.y + m.h / 2, t.y + t.height / 2) -
-                                 std::max(m.y - m.h / 2, t.y - t.height / 2);
-      if (shared_rows <= 0.0) continue;
+      if (shared_span(m.y, m.h, t.y, t.height) <= 0.0) continue;
       // The best match shares most of both boxes, so that a sliver of a
       // mover does not take its id from the rest of it.
       double cost =
