@@ -92,6 +92,15 @@ constexpr double kPairsAgreeFraction = 0.08;
 constexpr double kPicturesShare = 0.5;
 constexpr double kThinPicturesShare = 0.75;
 constexpr double kThinMoverRows = kBandThickness * kBlockSize;
+// A narrow mover's two views' motion fitting less well than this at its
+// best shift is no one shape seen twice: the crowd's far figure's arm
+// (5.5 px) read 8.4-9.7 px where its shape fit at 0.44-0.57, and within
+// 1 px wherever it fit at 0.6 or more, within 0.5 px in 109 of those 113
+// frames (noise 1 and 2, 20 s).
+constexpr double kShapeAgreement = 0.6;
+// A narrow mover fewer rows high than this has no shape: a region 2 rows
+// high read 3.0 px for 5.5 at noise 2, its shape fitting at 0.70.
+constexpr double kShapeLeastRows = 4.0;
 // What a pair's evidence is taken to be where the pictures could not be
 // compared (too flat, too near a border), and for a pair the pictures do
 // not confirm that stands all the same (its partner is no better).
@@ -559,6 +568,70 @@ void refuse_pairs(const ReldispParams &params, int width, ReldispObject &o) {
   measure_pairs(params, width, o);
 }
 
+namespace {
+
+// Whether a mover is narrower in either view than the band an extremity's
+// pictures are compared in: the band shows what lies beside it.
+bool too_narrow_for_edges(const ReldispObject &o) {
+  return std::min(o.left.x1 - o.left.x0, o.right.x1 - o.right.x0) <
+         kExtremityBand;
+}
+
+// What a narrow mover's shape says of its pairs.
+enum class Shape {
+  kUntold,   // nothing to compare: cut by a side, a row or two high, or
+             // too little motion
+  kOne,      // one shape seen twice: the pairs are placed at its disparity
+  kRefuted,  // no one shape near the pairs
+};
+
+// A narrow mover's pairs from its shape (shape_agreement): both at the
+// disparity the two views' motion fits best at, where it fits at least
+// kShapeAgreement well inside the search (agreement receives how well);
+// refuted where it fits less well or only at the search's end, since each
+// extremity is then a pixel of a shape no picture can confirm (the far
+// figure's arm tip, 8-10 px wide, read 8.1 and 8.9 px for 5.5 at noise 2,
+// the pictures at both ends fitting there, where the shape fits at 5.6).
+Shape measure_by_shape(const ReldispParams &params, int width,
+                       const StereoViews &views, ReldispObject &o,
+                       double vertical_offset, double &agreement) {
+  int *valid[2] = {&o.leftmost_valid, &o.rightmost_valid};
+  double *disparity[2] = {&o.leftmost_disparity, &o.rightmost_disparity};
+  double sum = 0.0;
+  int pairs = 0;
+  for (int k = 0; k < 2; k++)
+    if (*valid[k]) {
+      sum += *disparity[k];
+      pairs++;
+    }
+  // Cut by a side of the picture in either view, or a row or two high
+  // (the noise's own), it shows no whole shape to compare.
+  const ReldispCameraMotion &l = o.left, &r = o.right;
+  const bool cut = l.left_at_border || l.right_at_border || l.top_at_border ||
+                   l.bottom_at_border || r.left_at_border ||
+                   r.right_at_border || r.top_at_border || r.bottom_at_border;
+  if (pairs == 0 || cut || std::min(l.y1 - l.y0, r.y1 - r.y0) < kShapeLeastRows)
+    return Shape::kUntold;
+  ReldispRegion box{};
+  box.x0 = l.x0;
+  box.x1 = l.x1;
+  box.y0 = l.y0;
+  box.y1 = l.y1;
+  const double guess = sum / pairs;
+  const Agreement shape = shape_agreement(views, box, guess, vertical_offset);
+  if (!std::isfinite(shape.correlation)) return Shape::kUntold;
+  if (shape.correlation < kShapeAgreement ||
+      std::abs(shape.shift) >= kShapeSearch)
+    return Shape::kRefuted;
+  for (int k = 0; k < 2; k++)
+    if (*valid[k]) *disparity[k] = std::lround(guess) - shape.peak;
+  measure_pairs(params, width, o);
+  agreement = shape.correlation;
+  return Shape::kOne;
+}
+
+}  // namespace
+
 double confirm_extremity_pairs(const ReldispParams &params, int width,
                                const StereoViews *views, ReldispObject &o,
                                bool (*pictures_refute)[2]) {
@@ -576,6 +649,21 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   const bool rows_placed = (!l.top_at_border && !r.top_at_border) ||
                            (!l.bottom_at_border && !r.bottom_at_border);
   const double dy = rows_placed ? o.vertical_offset : params.vertical_offset;
+  // A mover too narrow for edges of its own is measured by its shape where
+  // that tells; else by the pictures at its ends, as any mover.
+  const bool narrow = too_narrow_for_edges(o);
+  if (views && narrow) {
+    double agreement = 0.0;
+    switch (measure_by_shape(params, width, *views, o, dy, agreement)) {
+      case Shape::kOne:
+        return agreement;
+      case Shape::kRefuted:
+        refuse_pairs(params, width, o);
+        return 0.0;
+      case Shape::kUntold:
+        break;
+    }
+  }
   const double left_x[2] = {l.x0, l.x1}, right_x[2] = {r.x0, r.x1};
   // Each pair left alone, or the two that disagree: the pictures at each
   // extremity say which is one edge seen twice.
@@ -645,14 +733,13 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     const bool misplaced_together =
         placed_elsewhere[0] * placed_elsewhere[1] > 0 &&
         std::abs(placed_elsewhere[0] - placed_elsewhere[1]) <= kSameShiftSlack;
-    // A mover narrower than the band (the far figure's arm tip, 8-10 px)
-    // has no edges of its own to tell its partner by, only its shape,
-    // which any speck on its rows nearly shares: where the pictures at
-    // neither end fit as one edge seen twice does, the two pairs agree by
-    // chance (at noise 2 such tips read 2.2-8.5 px for 5.5, frames 23 and
-    // 297, where the pictures fit nowhere, and 301, where they fit at 0.54
-    // and 0.57 for 8.5 and 8.9).
-    const bool narrow = std::min(l.x1 - l.x0, r.x1 - r.x0) < kExtremityBand;
+    // A mover narrower than the band whose shape did not tell (cut by a
+    // side, a row or two high) has no edges of its own to tell its partner
+    // by either, only its shape, which any speck on its rows nearly
+    // shares: where the pictures at neither end fit as one edge seen twice
+    // does, the two pairs agree by chance (at noise 2 such tips read
+    // 2.2-8.5 px for 5.5, frames 23 and 297, where the pictures fit
+    // nowhere, and 301, where they fit at 0.54 and 0.57 for 8.5 and 8.9).
     const bool refused = misplaced_together || (narrow && weak[0] && weak[1]);
     if (refused) o.leftmost_valid = o.rightmost_valid = 0;
     // One the pictures place elsewhere, at a peak inside the search and

@@ -45,6 +45,16 @@ static_assert(int64_t{kGrid} * kExtremityBand * 255 * 255 <= INT32_MAX,
 // correlate at any shift.
 inline int detail(const uint8_t *row, int x) { return row[x + 1] - row[x - 1]; }
 
+// The normalised cross-correlation of n samples from the sums of b, b^2
+// and a b, with a's mean and variance: -1 where b is flat.
+double correlation_of(int64_t sb, int64_t sbb, int64_t sab, double n,
+                      double mean_a, double var_a) {
+  const double mean_b = sb / n;
+  const double var_b = sbb / n - mean_b * mean_b;
+  if (var_b <= 0.0) return -1.0;
+  return (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b);
+}
+
 // Where a parabola through (-1, before), (0, at), (1, after) peaks, at
 // least as high as either neighbour: in [-0.5, 0.5].
 double parabola_peak(double before, double at, double after) {
@@ -110,10 +120,7 @@ Agreement patch_agreement(const StereoViews &views, const ReldispRegion &left,
         sab += row_a[i] * vb;
       }
     }
-    const double mean_b = sb / n;
-    const double var_b = sbb / n - mean_b * mean_b;
-    if (var_b <= 0.0) return -1.0;
-    return (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b);
+    return correlation_of(sb, sbb, sab, n, mean_a, var_a);
   };
   // Along the row first, then the rows either side at the best shift: the
   // boxes' rows are more certain than a mover's columns.
@@ -243,11 +250,7 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
           sab += va[j * nx + i] * vb;
         }
       }
-      const double mean_b = sb / n;
-      const double var_b = sbb / n - mean_b * mean_b;
-      curve[t + search] =
-          var_b > 0.0 ? (sab / n - mean_a * mean_b) / std::sqrt(var_a * var_b)
-                      : -1.0;
+      curve[t + search] = correlation_of(sb, sbb, sab, n, mean_a, var_a);
     }
     for (int t = -search; t <= search; t++) {
       const double c = curve[t + search];
@@ -261,6 +264,115 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
             t + parabola_peak(curve[t + search - 1], c, curve[t + search + 1]);
     }
   }
+  return best;
+}
+
+namespace {
+
+// Below this standard deviation (grey levels) of the left camera's
+// difference the box holds too little motion to have a shape.
+constexpr double kMinimumMotionSpread = 4.0;
+
+// A camera's signed difference, current - reference, over columns x0..x1
+// and rows y0..y1 (inside the frames), row by row.  Signed: a mover's
+// motion is two thin lines, where it arrives and where it left, a
+// thickness apart; their signs differ, so that the shape does not fit
+// one line over the other.
+std::vector<int> difference(const FramePair &f, int x0, int x1, int y0,
+                            int y1) {
+  const int nx = x1 - x0;
+  std::vector<int> out(static_cast<size_t>(nx) * (y1 - y0));
+  for (int y = y0; y < y1; y++) {
+    const uint8_t *cur = f.cur_row(y), *ref = f.ref_row(y);
+    int *row = out.data() + static_cast<size_t>(y - y0) * nx;
+    for (int x = x0; x < x1; x++) row[x - x0] = cur[x] - ref[x];
+  }
+  return out;
+}
+
+}  // namespace
+
+Agreement shape_agreement(const StereoViews &views, const ReldispRegion &left,
+                          double disparity, double vertical_offset) {
+  const FramePair &a = views.motion[0], &b = views.motion[1];
+  const Agreement none{std::numeric_limits<double>::quiet_NaN(), 0};
+  const int shift_x = static_cast<int>(std::lround(disparity));
+  const int shift_y = static_cast<int>(std::lround(vertical_offset));
+  // The box, its partner inside the right frames at every searched shift.
+  const int x0 = std::max({static_cast<int>(std::floor(left.x0)) - kShapeMargin,
+                           0, shift_x + kShapeSearch});
+  const int x1 = std::min({static_cast<int>(std::ceil(left.x1)) + kShapeMargin,
+                           a.width, b.width + shift_x - kShapeSearch});
+  const int y0 = std::max({static_cast<int>(std::floor(left.y0)) - kShapeMargin,
+                           0, shift_y + kShapeSearchRows});
+  const int y1 = std::min({static_cast<int>(std::ceil(left.y1)) + kShapeMargin,
+                           a.height, b.height + shift_y - kShapeSearchRows});
+  const int nx = x1 - x0, ny = y1 - y0;
+  if (nx < kExtremityMinimumColumns || ny < kExtremityMinimumRows) return none;
+  const std::vector<int> va = difference(a, x0, x1, y0, y1);
+  // The right camera's, wide and tall enough for every shift, read once.
+  const int bx0 = x0 - shift_x - kShapeSearch;
+  const int by0 = y0 - shift_y - kShapeSearchRows;
+  const int bnx = nx + 2 * kShapeSearch;
+  const std::vector<int> vb =
+      difference(b, bx0, bx0 + bnx, by0, by0 + ny + 2 * kShapeSearchRows);
+  int64_t sa = 0, saa = 0;
+  for (int v : va) {
+    sa += v;
+    saa += v * v;
+  }
+  const double n = static_cast<double>(nx) * ny;
+  const double mean_a = sa / n;
+  const double var_a = saa / n - mean_a * mean_a;
+  if (var_a < kMinimumMotionSpread * kMinimumMotionSpread) return none;
+
+  // The correlation with the right camera's difference moved by half px
+  // (h / 2 px) and t rows: between whole pixels the neighbours' mean.  A
+  // thin mover's lines fit their partners at whole pixels only where the
+  // disparity is whole, and the parabola through whole-pixel fits pulls
+  // the rest toward it (a bar at 5.5 px read 5.2).
+  auto correlation_at = [&](int h, int t) {
+    const int s = h >= 0 ? h / 2 : -((1 - h) / 2);
+    const bool between = (h & 1) != 0;
+    int64_t sb = 0, sbb = 0, sab = 0;
+    for (int j = 0; j < ny; j++) {
+      const int *row_a = va.data() + static_cast<size_t>(j) * nx;
+      const int *row_b = vb.data() +
+                         static_cast<size_t>(j + t + kShapeSearchRows) * bnx +
+                         s + kShapeSearch;
+      for (int i = 0; i < nx; i++) {
+        // Twice the difference, so that the mean stays whole.
+        const int v = between ? row_b[i] + row_b[i + 1] : 2 * row_b[i];
+        sb += v;
+        sbb += v * v;
+        sab += row_a[i] * v;
+      }
+    }
+    return correlation_of(sb, sbb, sab, n, mean_a, var_a);
+  };
+  // Every row offset: a narrow mover's box says little of its rows.
+  double best_correlation = -1.0;
+  int best_half = 0, best_rows = 0;
+  for (int t = -kShapeSearchRows; t <= kShapeSearchRows; t++)
+    for (int h = -2 * kShapeSearch; h <= 2 * kShapeSearch; h++) {
+      const double c = correlation_at(h, t);
+      // The shift nearest the pair's disparity wins a tie.
+      if (c > best_correlation ||
+          (c == best_correlation && std::abs(h) < std::abs(best_half))) {
+        best_correlation = c;
+        best_half = h;
+        best_rows = t;
+      }
+    }
+  // At the search's end the shift says kShapeSearch: no place.
+  Agreement best{best_correlation, best_half / 2, 0.5 * best_half};
+  if (std::abs(best_half) < 2 * kShapeSearch)
+    best.peak = 0.5 * (best_half +
+                       parabola_peak(correlation_at(best_half - 1, best_rows),
+                                     best_correlation,
+                                     correlation_at(best_half + 1, best_rows)));
+  else
+    best.shift = best_half > 0 ? kShapeSearch : -kShapeSearch;
   return best;
 }
 

@@ -66,4 +66,19 @@ Agreement extremity_agreement(const StereoViews &views, int side, double left_x,
                               double vertical_offset,
                               int search = kExtremitySearch);
 
+// Where two regions' motion has one shape: each camera's signed
+// difference of its current and reference frames (StereoViews::motion) in
+// the left region's box, kShapeMargin px wider all round, against the
+// right camera's at the disparity (left x - disparity, left y -
+// vertical_offset), the best within kShapeSearch px of it, in half px, and
+// kShapeSearchRows rows; shift is kShapeSearch (or its negative) where
+// the best is at the search's end.  A mover narrower than the extremity
+// band has no edge of its own to compare, only its shape, which both views
+// see at its disparity whatever lies behind it.
+constexpr int kShapeSearch = 3;
+constexpr int kShapeSearchRows = 2;
+constexpr int kShapeMargin = 4;
+Agreement shape_agreement(const StereoViews &views, const ReldispRegion &left,
+                          double disparity, double vertical_offset);
+
 }  // namespace reldisp

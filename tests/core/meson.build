@@ -47,6 +47,9 @@ core_suites = {
     'prefers-the-nearer-depth', 'runs-inside',
     'runs-short-mover-in-tall-region',
   ]],
+  'shape' : ['test-shape.cpp', 60, [
+    'at-disparity', 'narrow-pairs-from-shape',
+  ]],
   'kernels' : ['test-kernels.cpp', 60, [
     'strip-matches-definition', 'moving-blocks-match-definition',
   ]],
