@@ -94,10 +94,10 @@ constexpr double kThinPicturesShare = 0.75;
 constexpr double kThinMoverRows = kBandThickness * kBlockSize;
 // A narrow mover's two views' motion fitting less well than this at its
 // best shift is no one shape seen twice: the crowd's far figure's arm
-// (5.5 px) read 8.4-9.7 px where its shape fit at 0.44-0.57, and within
-// 1 px wherever it fit at 0.6 or more, within 0.5 px in 109 of those 113
-// frames (noise 1 and 2, 20 s).
-constexpr double kShapeAgreement = 0.6;
+// (5.5 px) read 8.4-9.7 px where its shape fit at 0.44-0.57, and 1.5 and
+// 1.9 px off in 2 of the frames it fit at 0.6-0.7 over 60 s at noise 1;
+// above, within 1 px (noise 1 and 2, 60 s).
+constexpr double kShapeAgreement = 0.7;
 // A narrow mover fewer rows high than this has no shape: a region 2 rows
 // high read 3.0 px for 5.5 at noise 2, its shape fitting at 0.70.
 constexpr double kShapeLeastRows = 4.0;

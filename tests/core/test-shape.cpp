@@ -29,7 +29,7 @@ constexpr double kBarX = 80.0, kSwing = 2.0;
 // 0.2 px of its truth wherever its shape fit well.
 constexpr double kTolerance = 0.3;
 // The least agreement of one shape seen twice, as the core takes it.
-constexpr double kOneShape = 0.6;
+constexpr double kOneShape = 0.7;
 
 double wall(double x, double y) {
   return 120.0 + 25.0 * std::sin(0.53 * x + 0.11 * y) +
