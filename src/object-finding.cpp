@@ -137,16 +137,6 @@ void refuse_contradicted_pairs(ObjectFinding &f, const reldisp::RegionMatch &m,
   if (refused) reldisp::measure_pairs(f.params, width, o);
 }
 
-// The region a camera's box of an object covers.
-ReldispRegion box_region(const ReldispCameraMotion &box) {
-  ReldispRegion region{};
-  region.x0 = box.x0;
-  region.x1 = box.x1;
-  region.y0 = box.y0;
-  region.y1 = box.y1;
-  return region;
-}
-
 // What the strips inward of an object's extremity on side (0: the
 // left-most, 1: the right-most) say of its pair there: borne out where
 // they are in either view, untold where they tell nothing in both (a
@@ -155,10 +145,10 @@ reldisp::DepthCheck::Support pair_support(ObjectFinding &f,
                                           const ReldispObject &o, int side) {
   using Support = reldisp::DepthCheck::Support;
   const double d = side == 0 ? o.leftmost_disparity : o.rightmost_disparity;
-  const Support left =
-      f.depth_check.support(RELDISP_CAMERA_LEFT, side, box_region(o.left), d);
-  const Support right =
-      f.depth_check.support(RELDISP_CAMERA_RIGHT, side, box_region(o.right), d);
+  const Support left = f.depth_check.support(RELDISP_CAMERA_LEFT, side,
+                                             reldisp::box_region(o.left), d);
+  const Support right = f.depth_check.support(RELDISP_CAMERA_RIGHT, side,
+                                              reldisp::box_region(o.right), d);
   if (left == Support::kBorne || right == Support::kBorne)
     return Support::kBorne;
   if (left == Support::kUntold && right == Support::kUntold)
@@ -418,10 +408,11 @@ void keep_nearer_mover(ObjectFinding &f, int width, ReldispObject &o) {
   // Whether the strips inward of side's extremity, in both views taken
   // together, fit the other side's disparity clearly better than its own.
   auto shows_other = [&](int side) {
-    return f.depth_check.prefers(RELDISP_CAMERA_LEFT, side, box_region(o.left),
-                                 d[side], d[1 - side]) +
+    return f.depth_check.prefers(RELDISP_CAMERA_LEFT, side,
+                                 reldisp::box_region(o.left), d[side],
+                                 d[1 - side]) +
                f.depth_check.prefers(RELDISP_CAMERA_RIGHT, side,
-                                     box_region(o.right), d[side],
+                                     reldisp::box_region(o.right), d[side],
                                      d[1 - side]) <
            0;
   };
@@ -445,7 +436,7 @@ void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
   if (o.leftmost_valid == o.rightmost_valid) return;
   const int side = o.leftmost_valid ? 0 : 1;
   const double d = side == 0 ? o.leftmost_disparity : o.rightmost_disparity;
-  const double cut = f.depth_check.reach(box_region(o.left), side, d);
+  const double cut = f.depth_check.reach(reldisp::box_region(o.left), side, d);
   if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return;
   if (side == 0) {
     o.left.x1 = cut;

@@ -542,6 +542,15 @@ bool band_piece(const ReldispObject &o) {
              2.0 * kThinMoverRows;
 }
 
+ReldispRegion box_region(const ReldispCameraMotion &box) {
+  ReldispRegion region{};
+  region.x0 = box.x0;
+  region.x1 = box.x1;
+  region.y0 = box.y0;
+  region.y1 = box.y1;
+  return region;
+}
+
 double largest_disparity(const ReldispParams &params, int width) {
   return params.max_disparity > 0.0 ? params.max_disparity : width * 0.5;
 }
@@ -612,13 +621,9 @@ Shape measure_by_shape(const ReldispParams &params, int width,
                    r.right_at_border || r.top_at_border || r.bottom_at_border;
   if (pairs == 0 || cut || std::min(l.y1 - l.y0, r.y1 - r.y0) < kShapeLeastRows)
     return Shape::kUntold;
-  ReldispRegion box{};
-  box.x0 = l.x0;
-  box.x1 = l.x1;
-  box.y0 = l.y0;
-  box.y1 = l.y1;
   const double guess = sum / pairs;
-  const Agreement shape = shape_agreement(views, box, guess, vertical_offset);
+  const Agreement shape =
+      shape_agreement(views, box_region(l), guess, vertical_offset);
   if (!std::isfinite(shape.correlation)) return Shape::kUntold;
   if (shape.correlation < kShapeAgreement ||
       std::abs(shape.shift) >= kShapeSearch)

@@ -29,6 +29,9 @@ bool thin_mover(const ReldispObject &o);
 // whose stripes fit a period away.
 bool band_piece(const ReldispObject &o);
 
+// The region a camera's box of an object covers (its other fields zero).
+ReldispRegion box_region(const ReldispCameraMotion &box);
+
 // max_disparity, or half the width where it is 0.
 double largest_disparity(const ReldispParams &params, int width);
 
