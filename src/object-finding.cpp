@@ -60,17 +60,9 @@ void fill_object(const ReldispParams &p, int width,
   object.rightmost_valid =
       comparable && !left.right_at_border && !right.right_at_border;
 
-  double offset_sum = 0.0;
-  int offsets = 0;
-  if (!left.top_at_border && !right.top_at_border) {
-    offset_sum += left.y0 - right.y0;
-    offsets++;
-  }
-  if (!left.bottom_at_border && !right.bottom_at_border) {
-    offset_sum += left.y1 - right.y1;
-    offsets++;
-  }
-  object.vertical_offset = offsets ? offset_sum / offsets : 0.0;
+  object.vertical_offset =
+      reldisp::boxes_vertical_offset(left.y0 - right.y0, !top_clipped,
+                                     left.y1 - right.y1, !bottom_clipped, vo);
 
   reldisp::measure_pairs(p, width, object);
 }

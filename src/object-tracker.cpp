@@ -352,7 +352,15 @@ std::vector<int> ObjectTracker::associate(
             doubtful[k]
                 ? disparity_gate(kDoubtfulGateFraction, t.disparity) + turn
                 : gate_d;
-        const bool settled = t.age >= kSettledTrackAge && t.missed == 0;
+        // A track whose disparity is in doubt is no depth to refuse by:
+        // a walker's track that took the far figure's arm (5.5 px) at
+        // 16.2 px, moved a fifth of the way as an outlier, refused the arm
+        // in the next frame.  In the paper's mode the one object's depth
+        // jumps between movers' extremities, and its track still refuses
+        // as before.
+        const bool settled =
+            t.age >= kSettledTrackAge && t.missed == 0 &&
+            (!t.disparity_in_doubt || !params.separate_objects);
         if (settled && objects[k].valid && dd > jump_gate &&
             shared >= kSameMoverColumns * std::max(m.w, t.width))
           jumped_from[k] = static_cast<int>(i);
@@ -490,8 +498,10 @@ void ObjectTracker::follow(const ReldispParams &params, int width,
       if (!outlier && t.missed == 0)
         t.disparity_speed += kDisparitySpeedGain * (innovation / seen_dt);
       t.disparity += (outlier ? 0.2 : 0.6) * innovation;
+      t.disparity_in_doubt = std::fabs(innovation) > gate;
     } else {
       t.disparity = o.raw_disparity;
+      t.disparity_in_doubt = false;
     }
     t.has_disparity = true;
     if (params.smoothing > 0.0) {

@@ -103,6 +103,10 @@ class ObjectTracker {
     double disparity;        // last raw disparity, px
     double disparity_speed;  // px/s
     bool has_disparity;
+    // Its last valid object was beyond its disparity gate, taken on the
+    // allowance for a turn: the disparity is some other mover's until the
+    // measurements bear one out.
+    bool disparity_in_doubt;
     EdgeMotion edges[2];  // per camera
     OneEuroFilter smoother;
     // Its last valid object, and the time (s) and frames since.

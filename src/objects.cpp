@@ -15,6 +15,10 @@ namespace reldisp {
 
 namespace {
 
+// A box's top and bottom offsets between the views agree within this many
+// rows when both are one edge's (the threshold moves each by a pixel).
+constexpr double kSameEdgesPixels = 2.0;
+
 // Two regions are one object only when they share at least this fraction of
 // the shorter one's rows.
 constexpr double kMinimumRowOverlap = 0.5;
@@ -282,8 +286,10 @@ double pair_gain(const ReldispParams &params, double max_disparity,
   if (views && placed) {
     const bool rows_placed = !l.top_at_border && !r.top_at_border &&
                              !l.bottom_at_border && !r.bottom_at_border;
-    const double dy = rows_placed ? 0.5 * ((l.y0 - r.y0) + (l.y1 - r.y1))
-                                  : params.vertical_offset;
+    const double dy =
+        rows_placed ? boxes_vertical_offset(l.y0 - r.y0, true, l.y1 - r.y1,
+                                            true, params.vertical_offset)
+                    : params.vertical_offset;
     const Agreement agreement =
         patch_agreement(*views, l, pair_disparity(l, r), dy);
     if (std::isfinite(agreement.correlation)) {
@@ -549,6 +555,20 @@ ReldispRegion box_region(const ReldispCameraMotion &box) {
   region.y0 = box.y0;
   region.y1 = box.y1;
   return region;
+}
+
+double boxes_vertical_offset(double tops, bool tops_clear, double bottoms,
+                             bool bottoms_clear, double expected) {
+  if (!tops_clear && !bottoms_clear) return expected;
+  if (!tops_clear) return bottoms;
+  if (!bottoms_clear) return tops;
+  // Their mean would be neither: the far figure's arm, its top found a
+  // block lower in one view, was compared 3.5 rows off and refused.
+  if (std::fabs(tops - bottoms) > kSameEdgesPixels)
+    return std::fabs(tops - expected) <= std::fabs(bottoms - expected)
+               ? tops
+               : bottoms;
+  return 0.5 * (tops + bottoms);
 }
 
 double largest_disparity(const ReldispParams &params, int width) {

@@ -32,6 +32,14 @@ bool band_piece(const ReldispObject &o);
 // The region a camera's box of an object covers (its other fields zero).
 ReldispRegion box_region(const ReldispCameraMotion &box);
 
+// The rows offset (left minus right) that two boxes of one mover show, from
+// their tops' and bottoms' offsets where each is clear of the borders
+// (expected where neither is).  Where the two differ by more than the
+// thresholding's pixel or two, the one nearer expected (the cameras'
+// offset, as configured or estimated).
+double boxes_vertical_offset(double tops, bool tops_clear, double bottoms,
+                             bool bottoms_clear, double expected);
+
 // max_disparity, or half the width where it is 0.
 double largest_disparity(const ReldispParams &params, int width);
 

@@ -21,8 +21,12 @@ core_suites = {
     'side-by-side-divided', 'side-by-side-at-two-depths',
     'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',
     'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
-    'sliver-not-paired', 'depth-jump-refused', 'pairs-agree-within-a-pixel',
-    'held-through-a-pause', 'cut-region-not-a-size',
+    'sliver-not-paired', 'pairs-agree-within-a-pixel',
+    'cut-region-not-a-size', 'rows-offset-of-boxes',
+  ]],
+  'tracks' : ['test-tracks.cpp', 60, [
+    'depth-jump-refused', 'held-through-a-pause',
+    'depth-in-doubt-refuses-nothing', 'settled-depth-refuses-a-jump',
   ]],
   'crowd' : ['test-crowd.cpp', 600, [
     'no-gross-errors', 'crowd-no-gross-pairs', 'cross-both-measured',

@@ -106,9 +106,12 @@ void test_crowd_pairs_within_a_pixel() {
 // few moving samples to 923 (the third figure, behind the tape, from 267 of
 // its 349 frames to 288).  The waving figure's arm, narrower than the band
 // its ends' pictures are compared in, is measured by its shape where that
-// tells (70 of its 266 frames before, 78 with it).  A figure counts as
-// measured where a valid object over its columns reads its depth
-// (pair_check::measuring_object).
+// tells (70 of its 266 frames before, 78 with it); its boxes' rows offset
+// taken from their tops or their bottoms alone where the two disagree (a
+// top found a block lower in one view, 121), and a track whose depth is in
+// doubt refusing no depth (123); all figures from 960 of 1,268
+// figure-frames to 1,009.  A figure counts as measured where a valid object
+// over its columns reads its depth (pair_check::measuring_object).
 void test_crowd_figures_measured() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
   int measured = 0, visible = 0;
@@ -119,14 +122,14 @@ void test_crowd_figures_measured() {
     measured += tally.measured[k];
     visible += tally.visible[k];
   }
-  g_assert_cmpint(100 * measured, >=, 72 * visible);
+  g_assert_cmpint(100 * measured, >=, 76 * visible);
   for (int k = 0; k < kWavingFigure; k++)
     g_assert_cmpint(100 * tally.measured[k], >=, 80 * tally.visible[k]);
   g_assert_cmpint(100 * tally.measured[kWavingFigure], >=,
-                  28 * tally.visible[kWavingFigure]);
+                  40 * tally.visible[kWavingFigure]);
   // Held objects: the waving figure through the turns of its wave, where
   // the two frames differenced show its arm in one place (measured or held
-  // at its depth in 131 of its 266 frames, 78 measured), and no held
+  // at its depth in 181 of its 266 frames, 123 measured), and no held
   // object more than 5 px from every figure in its columns (a depth held
   // past its mover: before held movers had to stay in place away from the
   // sides of the picture, 74 of 1,337), nor two over one another (one arm
@@ -143,7 +146,7 @@ void test_crowd_figures_measured() {
   g_assert_cmpint(100 * tally.held_off_1px, <=, tally.held_objects);
   g_assert_cmpint(
       100 * (tally.measured[kWavingFigure] + tally.held[kWavingFigure]), >=,
-      47 * tally.visible[kWavingFigure]);
+      60 * tally.visible[kWavingFigure]);
 }
 
 // At the test source's default noise (2): the far figure's arm tip,

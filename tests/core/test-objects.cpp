@@ -11,6 +11,7 @@
 #include <map>
 #include <vector>
 
+#include "filled-frames.hpp"
 #include "objects.hpp"
 #include "reldisp-core.h"
 #include "reldisp-scene.h"
@@ -508,85 +509,9 @@ void test_far_disparity() {
                     0.0);
 }
 
-// Each fill of left and right, drawn on a flat frame, analysed after that
-// frame: what appeared is what moved.
-struct Fill {
-  int x0, x1, y0, y1;
-  uint8_t level;
-  // Not 0: a fixed pseudo-random texture around level instead of a flat
-  // fill, drawn from the fill's left edge, so that the same texture
-  // appears in the other view where the fill is shifted.
-  uint32_t texture = 0;
-  // Where the texture is drawn from instead, when not -1: a fill over part
-  // of another one, with the same texture, shows it brighter or darker.
-  int texture_origin = -1;
-  // Not null: these smooth waves instead (drawn from the same origin),
-  // whose pictures fit best nearest their place and less and less away
-  // from it, as a real surface's do; pixel noise fits at its place alone.
-  const synthetic::Texture *waves = nullptr;
-};
-
-uint8_t textured(const Fill &f, int x, int y) {
-  const int origin = f.texture_origin >= 0 ? f.texture_origin : f.x0;
-  if (f.waves)
-    return static_cast<uint8_t>(
-        std::clamp(std::lround(f.waves->at(x - origin, y)), 0L, 255L));
-  uint32_t h = static_cast<uint32_t>(x - origin) * 73856093u ^
-               static_cast<uint32_t>(y) * 19349663u ^ f.texture * 83492791u;
-  h ^= h >> 13;
-  h *= 0x5bd1e995u;
-  h ^= h >> 15;
-  return static_cast<uint8_t>(
-      std::clamp(f.level - 50 + static_cast<int>(h % 100), 0, 255));
-}
-
-// One frame's fills per view.
-struct FilledFrame {
-  std::vector<Fill> left, right;
-};
-
-// Each frame drawn on a flat picture and analysed in turn, 30 a second,
-// after a first frame with nothing on it; the results of all but that one.
-std::vector<ReldispResult> analyse_frames(
-    const std::vector<FilledFrame> &frames,
-    const ReldispParams &p = analyzer_params()) {
-  const int w = 320, h = 200;
-  synthetic::Image flat(w, h);
-  synthetic::render(flat, nullptr, 60, {0, 0, 0, 0}, nullptr, 0);
-  auto paint = [&flat](const std::vector<Fill> &fills) {
-    synthetic::Image im = flat;
-    for (const Fill &f : fills)
-      for (int y = f.y0; y < f.y1; y++)
-        for (int x = f.x0; x < f.x1; x++)
-          im.row(y)[x] = f.texture || f.waves ? textured(f, x, y) : f.level;
-    return im;
-  };
-  ReldispAnalyzer *a = reldisp_analyzer_new(&p, nullptr);
-  g_assert_nonnull(a);
-  ReldispResult r;
-  const ReldispPlane b{flat.pixels.data(), w, h, flat.stride};
-  g_assert_cmpint(reldisp_analyzer_process(a, &b, &b, 0, &r), ==, RELDISP_OK);
-  std::vector<ReldispResult> results;
-  for (size_t i = 0; i < frames.size(); i++) {
-    const synthetic::Image left = paint(frames[i].left);
-    const synthetic::Image right = paint(frames[i].right);
-    const ReldispPlane pl{left.pixels.data(), w, h, left.stride};
-    const ReldispPlane pr{right.pixels.data(), w, h, right.stride};
-    const int64_t t = static_cast<int64_t>((i + 1) * 1e9 / 30.0 + 0.5);
-    g_assert_cmpint(reldisp_analyzer_process(a, &pl, &pr, t, &r), ==,
-                    RELDISP_OK);
-    results.push_back(r);
-  }
-  reldisp_analyzer_free(a);
-  return results;
-}
-
-// The fills drawn on a flat frame, analysed after that frame: what
-// appeared is what moved.
-ReldispResult analyse_fills(const std::vector<Fill> &left_fills,
-                            const std::vector<Fill> &right_fills) {
-  return analyse_frames({{left_fills, right_fills}}).back();
-}
+using filled::analyse_fills;
+using filled::analyse_frames;
+using filled::Fill;
 
 // Nothing of r is valid, and the left view's first region is left
 // unmatched.
@@ -933,65 +858,6 @@ void test_sliver_not_paired() {
   assert_paired({150, 158, 40, 160, 200}, {120, 128, 40, 160, 200}, 30.0);
 }
 
-// A flat body with an arm on each side, at disparity 30, that moves in
-// place: every piece changes brightness every frame.  At frame `stop`
-// each view shows one arm still, the outer one (the left view's right
-// arm, the right view's left one), as an arm at the end of its swing can
-// move enough in one view only: each view's extremity on that side is
-// then the body's, and both pairs read 10.  With `moves_in`, the body and
-// its arms are at disparity 10 from that frame on instead: a mover in
-// front.
-std::vector<FilledFrame> body_with_arms(int frames, int stop, bool moves_in) {
-  std::vector<FilledFrame> out;
-  constexpr int x = 140, arm = 20;
-  for (int i = 0; i < frames; i++) {
-    const int d = moves_in && i >= stop ? 10 : 30;
-    auto pieces = [i](int at, bool still_left, bool still_right) {
-      auto level = [](int frame) {
-        return static_cast<uint8_t>(130 + 30 * (frame % 3));
-      };
-      return std::vector<Fill>{
-          {at - arm, at, 40, 160, level(still_left ? i - 1 : i)},
-          {at, at + 40, 40, 160, level(i)},
-          {at + 40, at + 40 + arm, 40, 160, level(still_right ? i - 1 : i)}};
-    };
-    const bool misread = !moves_in && i == stop;
-    out.push_back({pieces(x, false, misread), pieces(x - d, misread, false)});
-  }
-  return out;
-}
-
-// A disparity that a settled track's mover cannot have reached in a frame
-// is refused, not reported; when it stays, it is reported from the next
-// frame on.
-void test_depth_jump_refused() {
-  constexpr int kFrames = 16, kStop = 10;
-  for (bool moves_in : {false, true}) {
-    const std::vector<ReldispResult> results =
-        analyse_frames(body_with_arms(kFrames, kStop, moves_in));
-    for (int i = 2; i < kFrames; i++) {
-      const ReldispResult &r = results[i];
-      if (i == kStop) {
-        // Where the mover came in, the frame difference mixes it with
-        // what was there: its views' regions differ and are not paired.
-        if (moves_in) {
-          for (uint32_t k = 0; k < r.n_objects; k++)
-            g_assert_false(r.objects[k].valid);
-          continue;
-        }
-        g_assert_cmpuint(r.n_objects, ==, 1);
-        g_assert_false(r.objects[0].valid);
-        g_assert_cmpfloat(r.objects[0].confidence, ==, 0.0);
-        continue;
-      }
-      g_assert_cmpuint(r.n_objects, ==, 1);
-      g_assert_true(r.objects[0].valid);
-      g_assert_cmpfloat_with_epsilon(r.objects[0].raw_disparity,
-                                     moves_in && i > kStop ? 10.0 : 30.0, 0.5);
-    }
-  }
-}
-
 // One mover's two extremity pairs agree within 1 px, or within 8 % of the
 // larger where that is more (a near walker's hands and shoulders).  With
 // a floor of 2 px, two figures at close depths (7-9 px) in one region
@@ -1002,6 +868,26 @@ void test_pairs_agree_within_a_pixel() {
   g_assert_true(reldisp::too_far_apart(-4.0, -2.5));
   g_assert_false(reldisp::too_far_apart(30.0, 28.0));
   g_assert_true(reldisp::too_far_apart(30.0, 27.5));
+}
+
+// The rows offset of one mover's two boxes: the mean of its tops' and
+// bottoms' offsets where they agree within the thresholding's pixel or
+// two, else the one nearer the cameras' offset (a top found a block lower
+// in one view made the far figure's arm 3.5 rows off), and where a border
+// cuts one, the other.
+void test_rows_offset_of_boxes() {
+  g_assert_cmpfloat(reldisp::boxes_vertical_offset(1.0, true, 0.0, true, 0.0),
+                    ==, 0.5);
+  g_assert_cmpfloat(reldisp::boxes_vertical_offset(7.0, true, 0.0, true, 0.0),
+                    ==, 0.0);
+  g_assert_cmpfloat(reldisp::boxes_vertical_offset(7.0, true, 0.0, true, 6.0),
+                    ==, 7.0);
+  g_assert_cmpfloat(reldisp::boxes_vertical_offset(7.0, false, 0.0, true, 6.0),
+                    ==, 0.0);
+  g_assert_cmpfloat(reldisp::boxes_vertical_offset(7.0, true, 0.0, false, 0.0),
+                    ==, 7.0);
+  g_assert_cmpfloat(reldisp::boxes_vertical_offset(7.0, false, 0.0, false, 3.0),
+                    ==, 3.0);
 }
 
 // A small mover beside a wide one that the right border cuts off, at the
@@ -1034,77 +920,6 @@ void test_cut_region_not_a_size() {
   g_assert_cmpfloat(whole.objects[0].left.x1, >=, 309.0);
 }
 
-// A textured block at disparity 10 that steps back and forth in place
-// for `moving` frames (or walks across at 8 px a frame), then stands
-// still for `still` frames.
-std::vector<FilledFrame> pausing_mover(int moving, int still, bool walks) {
-  std::vector<FilledFrame> out;
-  int x = 140;
-  for (int i = 0; i < moving + still; i++) {
-    if (i < moving) x = walks ? 40 + 8 * i : 140 + 4 * (i % 2);
-    Fill left{x, x + 30, 60, 140, 120, 7};
-    Fill right{x - 10, x + 20, 60, 140, 120, 7};
-    out.push_back({{left}, {right}});
-  }
-  return out;
-}
-
-// A mover that stops where it was measured (a waving arm at the turn of
-// its wave, whose two differenced frames show it in one place) is held:
-// listed, not valid, at its measured depth and id, for hold_time; one
-// that was walking across is not, and with hold_time 0 nothing is.
-void test_held_through_a_pause() {
-  constexpr int kMoving = 12, kStill = 30;
-  ReldispParams p = analyzer_params();
-  const int hold_frames = static_cast<int>(p.hold_time * 30.0);
-  g_assert_cmpint(hold_frames, >, 2);
-  const std::vector<ReldispResult> held =
-      analyse_frames(pausing_mover(kMoving, kStill, false), p);
-  const ReldispResult &last_measured = held[kMoving - 1];
-  g_assert_cmpuint(last_measured.n_objects, ==, 1);
-  g_assert_true(last_measured.objects[0].valid);
-  g_assert_cmpuint(last_measured.objects[0].held, ==, 0);
-  const uint32_t id = last_measured.objects[0].id;
-  // The difference of the first still frame still shows the last step.
-  int held_frames = 0;
-  for (int i = kMoving + 1; i < kMoving + kStill; i++) {
-    const ReldispResult &r = held[i];
-    for (uint32_t k = 0; k < r.n_objects; k++)
-      g_assert_false(r.objects[k].valid);
-    if (r.n_objects == 0) continue;
-    g_assert_cmpuint(r.n_objects, ==, 1);
-    const ReldispObject &o = r.objects[0];
-    g_assert_cmpuint(o.id, ==, id);
-    g_assert_cmpuint(o.held, >, 0);
-    g_assert_cmpfloat_with_epsilon(o.disparity, 10.0, 0.5);
-    g_assert_true(std::isfinite(o.relative_distance));
-    g_assert_cmpfloat(o.confidence, ==, 0.0);
-    held_frames++;
-  }
-  g_test_message("held in %d frames, hold_time %d frames", held_frames,
-                 hold_frames);
-  // Held from the first frame without its measurement to hold_time, within
-  // a frame either way.
-  g_assert_cmpint(std::abs(held_frames - hold_frames), <=, 2);
-  for (int i = kMoving + hold_frames + 3; i < kMoving + kStill; i++)
-    g_assert_cmpuint(held[i].n_objects, ==, 0);
-
-  const std::vector<ReldispResult> walked =
-      analyse_frames(pausing_mover(kMoving, kStill, true), p);
-  g_assert_true(walked[kMoving - 1].n_objects == 1 &&
-                walked[kMoving - 1].objects[0].valid);
-  for (int i = kMoving + 1; i < kMoving + kStill; i++)
-    g_assert_cmpuint(walked[i].n_objects, ==, 0);
-
-  p.hold_time = 0.0;
-  const std::vector<ReldispResult> dropped =
-      analyse_frames(pausing_mover(kMoving, kStill, false), p);
-  g_assert_true(dropped[kMoving - 1].n_objects == 1 &&
-                dropped[kMoving - 1].objects[0].valid);
-  for (int i = kMoving + 1; i < kMoving + kStill; i++)
-    g_assert_cmpuint(dropped[i].n_objects, ==, 0);
-}
-
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -1133,9 +948,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/agreeing-pair-placed-further-dropped",
                   test_agreeing_pair_placed_further_dropped);
   g_test_add_func("/objects/sliver-not-paired", test_sliver_not_paired);
-  g_test_add_func("/objects/depth-jump-refused", test_depth_jump_refused);
-  g_test_add_func("/objects/held-through-a-pause", test_held_through_a_pause);
   g_test_add_func("/objects/cut-region-not-a-size", test_cut_region_not_a_size);
+  g_test_add_func("/objects/rows-offset-of-boxes", test_rows_offset_of_boxes);
   g_test_add_func("/objects/pairs-agree-within-a-pixel",
                   test_pairs_agree_within_a_pixel);
   g_test_add_func("/objects/ambiguous-partner-refused",
