@@ -13,6 +13,7 @@
 
 #include "camera-motion.hpp"
 #include "objects.hpp"
+#include "patch-agreement.hpp"
 
 namespace reldisp {
 
@@ -381,6 +382,81 @@ int add_movers_inside(ObjectFinding &f, const reldisp::RegionMatch &m,
   return added;
 }
 
+// Whether the strips inward of an object's extremity on side, in both
+// views taken together, fit the other side's pair's disparity clearly
+// better than its own.
+bool strips_show_other(ObjectFinding &f, const ReldispObject &o, int side) {
+  const double d[2] = {o.leftmost_disparity, o.rightmost_disparity};
+  return f.depth_check.prefers(RELDISP_CAMERA_LEFT, side,
+                               reldisp::box_region(o.left), d[side],
+                               d[1 - side]) +
+             f.depth_check.prefers(RELDISP_CAMERA_RIGHT, side,
+                                   reldisp::box_region(o.right), d[side],
+                                   d[1 - side]) <
+         0;
+}
+
+// An object whose two pairs both stand, too far apart for one mover, that
+// the strips could not cut in two (divide_side_by_side: the farther mover
+// too narrow for them, the far figure's arm beside a walker passing it),
+// where the strips bear out both pairs and the farther mover was followed
+// at its depth: it is cut where the nearer mover's strips end, or where
+// they do not tell, as far in from the farther extremity as that mover
+// was wide.  o keeps the nearer pair, farther receives the other, each
+// its side of the cut.  Without this the nearer pair stands alone
+// (keep_nearer_mover) and the farther mover, rightly paired, is not
+// measured.  Not on a farther pair the strips say nothing of (on the
+// plaza footage with the views exposed differently such pairs read
+// 13-27 px off), nor without the track (a walker's two pairs parted by a
+// time offset not yet known were split, and the offset never known).
+bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
+                         ReldispObject &farther) {
+  using Support = reldisp::DepthCheck::Support;
+  if (!pairs_part(o)) return false;
+  const int nearer = o.leftmost_disparity < o.rightmost_disparity ? 1 : 0;
+  for (int side : {nearer, 1 - nearer})
+    if (pair_support(f, o, side) != Support::kBorne ||
+        strips_show_other(f, o, side))
+      return false;
+  const double d[2] = {o.leftmost_disparity, o.rightmost_disparity};
+  // Two pairs apart may also be one mover's, seen by cameras whose time
+  // offset is not yet known (by its speed times the offset): the farther
+  // mover must have been followed at its depth, apart from the nearer,
+  // over the band its pair was borne out in.
+  const int far = 1 - nearer;
+  const double band = reldisp::kExtremityBand;
+  const double far_edge = far == 0 ? o.left.x0 : o.left.x1;
+  double far_width = 0.0;
+  if (!f.tracker.mover_known_at(far == 0 ? far_edge : far_edge - band,
+                                far == 0 ? far_edge + band : far_edge, d[far],
+                                d[nearer], far_width))
+    return false;
+  // Where the nearer mover's strips end, or where they do not tell, as wide
+  // as the farther mover was followed.
+  double cut =
+      f.depth_check.reach(reldisp::box_region(o.left), nearer, d[nearer]);
+  if (!std::isfinite(cut))
+    cut = far == 0 ? far_edge + far_width : far_edge - far_width;
+  if (cut <= o.left.x0 || cut >= o.left.x1) return false;
+  farther = o;
+  // Each keeps its own pair; the cut is its box's other end, not a pair.
+  ReldispObject &left_one = nearer == 0 ? o : farther;
+  ReldispObject &right_one = nearer == 0 ? farther : o;
+  left_one.left.x1 = cut;
+  left_one.right.x1 = cut - d[0];
+  left_one.rightmost_valid = 0;
+  left_one.rightmost_disparity = d[0];
+  left_one.left.right_at_border = left_one.right.right_at_border = 0;
+  right_one.left.x0 = cut;
+  right_one.right.x0 = cut - d[1];
+  right_one.leftmost_valid = 0;
+  right_one.leftmost_disparity = d[1];
+  right_one.left.left_at_border = right_one.right.left_at_border = 0;
+  reldisp::measure_pairs(f.params, width, o);
+  reldisp::measure_pairs(f.params, width, farther);
+  return true;
+}
+
 // An object whose two pairs stand too far apart for one mover, and which
 // the strips could not cut in two, is two movers in one region (a near
 // walker in front of a far one): their mean is a depth where nothing is.
@@ -396,18 +472,7 @@ void keep_nearer_mover(ObjectFinding &f, int width, ReldispObject &o) {
   using Support = reldisp::DepthCheck::Support;
   if (!pairs_part(o)) return;
   const int nearer = o.leftmost_disparity < o.rightmost_disparity ? 1 : 0;
-  const double d[2] = {o.leftmost_disparity, o.rightmost_disparity};
-  // Whether the strips inward of side's extremity, in both views taken
-  // together, fit the other side's disparity clearly better than its own.
-  auto shows_other = [&](int side) {
-    return f.depth_check.prefers(RELDISP_CAMERA_LEFT, side,
-                                 reldisp::box_region(o.left), d[side],
-                                 d[1 - side]) +
-               f.depth_check.prefers(RELDISP_CAMERA_RIGHT, side,
-                                     reldisp::box_region(o.right), d[side],
-                                     d[1 - side]) <
-           0;
-  };
+  auto shows_other = [&](int side) { return strips_show_other(f, o, side); };
   int kept = nearer;
   if (pair_support(f, o, nearer) != Support::kBorne || shows_other(nearer))
     kept = pair_support(f, o, 1 - nearer) == Support::kBorne &&
@@ -539,6 +604,11 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
       if (together && n < RELDISP_MAX_OBJECTS &&
           divide_side_by_side(f, m, width, o, result->objects[n])) {
         // The regions name the left one of the two.
+        evidence[n] = evidence[n - 1];
+        pieces_left[n] = pieces_right[n] = 0;
+        n++;
+      } else if (together && n < RELDISP_MAX_OBJECTS &&
+                 split_farther_mover(f, width, o, result->objects[n])) {
         evidence[n] = evidence[n - 1];
         pieces_left[n] = pieces_right[n] = 0;
         n++;

@@ -162,6 +162,23 @@ void ObjectTracker::refresh_far_movers(const ReldispObject *objects,
   alignment.far_disparity = v[at];
 }
 
+bool ObjectTracker::mover_known_at(double x0, double x1, double d,
+                                   double other_d, double &width) const {
+  for (const Track &t : tracks_) {
+    if (!t.has_disparity || t.disparity_in_doubt) continue;
+    const double gate = disparity_gate(kDisparityGateFraction, t.disparity);
+    if (std::fabs(t.disparity - d) > gate ||
+        std::fabs(t.disparity - other_d) <= gate)
+      continue;
+    const double shared = shared_span(0.5 * (x0 + x1), x1 - x0, t.x, t.width);
+    if (shared >= kMinimumSharedColumns * std::min(x1 - x0, t.width)) {
+      width = t.width;
+      return true;
+    }
+  }
+  return false;
+}
+
 double ObjectTracker::time_offset(const ReldispParams &params) const {
   const TimeOffsetEstimator::Estimate e = time_offset_.estimate();
   // An estimate within its uncertainty of zero (or under a millisecond)

@@ -49,6 +49,12 @@ class ObjectTracker {
   // current frames [0] and between the references [1].
   void skews(const ReldispParams &params, const ExposureTimes &times,
              double (&out)[2]) const;
+  // Whether a track whose disparity is settled lies over the left view's
+  // columns [x0, x1) at disparity d, and not at other_d: a mover seen
+  // there at that depth before, apart from the one at other_d; width
+  // receives its box's.
+  bool mover_known_at(double x0, double x1, double d, double other_d,
+                      double &width) const;
   // The cameras' vertical offset as estimated so far (px; left minus
   // right), when it is known.
   bool vertical_offset_estimate(double &offset) const;

@@ -33,7 +33,7 @@ core_suites = {
     'pairs-within-a-pixel', 'pairs-at-noise-2', 'figures-measured',
     'cameras-at-different-heights',
     'sparse-mover-paired', 'doubtful-withheld',
-    'crowd-far-alternative', 'truth', 'tape-joins-nothing',
+    'crowd-far-alternative', 'arm-beside-a-walker', 'truth', 'tape-joins-nothing',
     'lone-tape-is-a-region',
   ]],
   'timing' : ['test-timing.cpp', 300, [

@@ -109,9 +109,11 @@ void test_crowd_pairs_within_a_pixel() {
 // tells (70 of its 266 frames before, 78 with it); its boxes' rows offset
 // taken from their tops or their bottoms alone where the two disagree (a
 // top found a block lower in one view, 121), and a track whose depth is in
-// doubt refusing no depth (123); all figures from 960 of 1,268
-// figure-frames to 1,009.  A figure counts as measured where a valid object
-// over its columns reads its depth (pair_check::measuring_object).
+// doubt refusing no depth (123), and a farther mover followed before
+// keeping its pair in a nearer one's region (130); all figures from 960
+// of 1,268 figure-frames to 1,024.  A figure counts as measured where a
+// valid object over its columns reads its depth
+// (pair_check::measuring_object).
 void test_crowd_figures_measured() {
   const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 20.0);
   int measured = 0, visible = 0;
@@ -129,7 +131,7 @@ void test_crowd_figures_measured() {
                   40 * tally.visible[kWavingFigure]);
   // Held objects: the waving figure through the turns of its wave, where
   // the two frames differenced show its arm in one place (measured or held
-  // at its depth in 181 of its 266 frames, 123 measured), and no held
+  // at its depth in 186 of its 266 frames, 130 measured), and no held
   // object more than 5 px from every figure in its columns (a depth held
   // past its mover: before held movers had to stay in place away from the
   // sides of the picture, 74 of 1,337), nor two over one another (one arm
@@ -226,6 +228,23 @@ void test_crowd_far_alternative() {
   const pair_check::Tally tally =
       play_reported(RELDISP_SCENARIO_CROWD, 2.0, 2.0);
   g_assert_cmpint(tally.pairs, >, 50);
+  g_assert_cmpint(tally.off_5px, ==, 0);
+}
+
+// The far waving figure's arm (5.5 px) and a walker passing beside it
+// (8.9 px) are one region, whose two pairs are each one's: where the
+// arm was followed at its depth before, its pair is an object of its own
+// (1.5 s in, frames 46-48), where before only the walker's stood.  Over
+// the first 2 s at noise 1 the figure is measured in 22 of its frames, 19
+// before, with 322 pairs (312 before), the one off by more than 1 px the
+// same as before: the walker's left-most pair where the arm meets it
+// (8.7 px, frame 46; docs/limitations.md).
+void test_crowd_arm_beside_a_walker() {
+  const pair_check::Tally tally = play_reported(RELDISP_SCENARIO_CROWD, 2.0);
+  g_test_message("the waving figure measured in %d of %d frames",
+                 tally.measured[kWavingFigure], tally.visible[kWavingFigure]);
+  g_assert_cmpint(tally.measured[kWavingFigure], >=, 21);
+  g_assert_cmpint(tally.off_1px, <=, 1);
   g_assert_cmpint(tally.off_5px, ==, 0);
 }
 
@@ -380,6 +399,7 @@ int main(int argc, char **argv) {
   g_test_add_func("/crowd/sparse-mover-paired", test_sparse_mover_paired);
   g_test_add_func("/crowd/doubtful-withheld", test_doubtful_withheld);
   g_test_add_func("/crowd/crowd-far-alternative", test_crowd_far_alternative);
+  g_test_add_func("/crowd/arm-beside-a-walker", test_crowd_arm_beside_a_walker);
   g_test_add_func("/crowd/truth", test_crowd_truth);
   g_test_add_func("/crowd/tape-joins-nothing", test_tape_joins_nothing);
   g_test_add_func("/crowd/lone-tape-is-a-region", test_lone_tape_is_a_region);
