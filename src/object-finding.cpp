@@ -185,6 +185,23 @@ bool pairs_part(const ReldispObject &o) {
          reldisp::too_far_apart(o.leftmost_disparity, o.rightmost_disparity);
 }
 
+// One object's two movers on either side of left-view column cut, each
+// with its own pair: left_one and right_one both hold the object, and
+// each keeps its outer pair; the cut is its box's other end, not a pair.
+void cut_in_two(const ReldispParams &p, int width, double cut,
+                ReldispObject &left_one, ReldispObject &right_one) {
+  left_one.left.x1 = cut;
+  left_one.right.x1 = cut - left_one.leftmost_disparity;
+  left_one.rightmost_valid = 0;
+  left_one.rightmost_disparity = left_one.leftmost_disparity;
+  right_one.left.x0 = cut;
+  right_one.right.x0 = cut - right_one.rightmost_disparity;
+  right_one.leftmost_valid = 0;
+  right_one.leftmost_disparity = right_one.rightmost_disparity;
+  reldisp::measure_pairs(p, width, left_one);
+  reldisp::measure_pairs(p, width, right_one);
+}
+
 // An object whose two pairs both stand, too far apart for one mover, is
 // two movers side by side in one region (a near walker and the part of a
 // far one it does not hide): where the strips show each pair's depth on
@@ -199,16 +216,7 @@ bool divide_side_by_side(ObjectFinding &f, const reldisp::RegionMatch &m,
       f.depth_check.divide(m.left, o.leftmost_disparity, o.rightmost_disparity);
   if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return false;
   right_one = o;
-  o.left.x1 = cut;
-  o.right.x1 = cut - o.leftmost_disparity;
-  o.rightmost_valid = 0;
-  o.rightmost_disparity = o.leftmost_disparity;
-  right_one.left.x0 = cut;
-  right_one.right.x0 = cut - right_one.rightmost_disparity;
-  right_one.leftmost_valid = 0;
-  right_one.leftmost_disparity = right_one.rightmost_disparity;
-  reldisp::measure_pairs(f.params, width, o);
-  reldisp::measure_pairs(f.params, width, right_one);
+  cut_in_two(f.params, width, cut, o, right_one);
   return true;
 }
 
@@ -439,21 +447,10 @@ bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
     cut = far == 0 ? far_edge + far_width : far_edge - far_width;
   if (cut <= o.left.x0 || cut >= o.left.x1) return false;
   farther = o;
-  // Each keeps its own pair; the cut is its box's other end, not a pair.
-  ReldispObject &left_one = nearer == 0 ? o : farther;
-  ReldispObject &right_one = nearer == 0 ? farther : o;
-  left_one.left.x1 = cut;
-  left_one.right.x1 = cut - d[0];
-  left_one.rightmost_valid = 0;
-  left_one.rightmost_disparity = d[0];
-  left_one.left.right_at_border = left_one.right.right_at_border = 0;
-  right_one.left.x0 = cut;
-  right_one.right.x0 = cut - d[1];
-  right_one.leftmost_valid = 0;
-  right_one.leftmost_disparity = d[1];
-  right_one.left.left_at_border = right_one.right.left_at_border = 0;
-  reldisp::measure_pairs(f.params, width, o);
-  reldisp::measure_pairs(f.params, width, farther);
+  if (nearer == 0)
+    cut_in_two(f.params, width, cut, o, farther);
+  else
+    cut_in_two(f.params, width, cut, farther, o);
   return true;
 }
 
@@ -472,11 +469,11 @@ void keep_nearer_mover(ObjectFinding &f, int width, ReldispObject &o) {
   using Support = reldisp::DepthCheck::Support;
   if (!pairs_part(o)) return;
   const int nearer = o.leftmost_disparity < o.rightmost_disparity ? 1 : 0;
-  auto shows_other = [&](int side) { return strips_show_other(f, o, side); };
   int kept = nearer;
-  if (pair_support(f, o, nearer) != Support::kBorne || shows_other(nearer))
+  if (pair_support(f, o, nearer) != Support::kBorne ||
+      strips_show_other(f, o, nearer))
     kept = pair_support(f, o, 1 - nearer) == Support::kBorne &&
-                   !shows_other(1 - nearer)
+                   !strips_show_other(f, o, 1 - nearer)
                ? 1 - nearer
                : -1;
   o.leftmost_valid = kept == 0;

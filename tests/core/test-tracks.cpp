@@ -137,20 +137,18 @@ void test_held_through_a_pause() {
   for (int i = kMoving + hold_frames + 3; i < kMoving + kStill; i++)
     g_assert_cmpuint(held[i].n_objects, ==, 0);
 
-  const std::vector<ReldispResult> walked =
-      analyse_frames(pausing_mover(kMoving, kStill, true), p);
-  g_assert_true(walked[kMoving - 1].n_objects == 1 &&
-                walked[kMoving - 1].objects[0].valid);
-  for (int i = kMoving + 1; i < kMoving + kStill; i++)
-    g_assert_cmpuint(walked[i].n_objects, ==, 0);
-
+  // Measured in its last moving frame, then nothing at all.
+  auto assert_not_held = [&](bool walks, const ReldispParams &params) {
+    const std::vector<ReldispResult> r =
+        analyse_frames(pausing_mover(kMoving, kStill, walks), params);
+    g_assert_true(r[kMoving - 1].n_objects == 1 &&
+                  r[kMoving - 1].objects[0].valid);
+    for (int i = kMoving + 1; i < kMoving + kStill; i++)
+      g_assert_cmpuint(r[i].n_objects, ==, 0);
+  };
+  assert_not_held(true, p);
   p.hold_time = 0.0;
-  const std::vector<ReldispResult> dropped =
-      analyse_frames(pausing_mover(kMoving, kStill, false), p);
-  g_assert_true(dropped[kMoving - 1].n_objects == 1 &&
-                dropped[kMoving - 1].objects[0].valid);
-  for (int i = kMoving + 1; i < kMoving + kStill; i++)
-    g_assert_cmpuint(dropped[i].n_objects, ==, 0);
+  assert_not_held(false, p);
 }
 
 constexpr int kTrackedWidth = 320;
