@@ -251,8 +251,10 @@ typedef struct
   double relative_distance;
   int has_distance;             /* boolean: baseline and hfov were given */
   double distance;              /* metres, when has_distance */
-  /* Left camera minus right camera, mean of the top and bottom extremity
-   * differences that are not at a border (px). */
+  /* Left camera minus right camera, from the top and bottom extremity
+   * differences that are not at a border (px): their mean, or where they
+   * differ by more than 2 px the one nearer ReldispParams.vertical_offset
+   * (or its estimate). */
   double vertical_offset;
   /* The object's region in each camera (boxes, borders, moving pixels; the
    * camera-wide fields as in ReldispResult.cameras).  With one valid pair

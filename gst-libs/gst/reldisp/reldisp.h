@@ -57,7 +57,9 @@ typedef struct _GstRelDispMeta GstRelDispMeta;
  * @relative_distance: (W/2) / (@disparity + disparity-offset), +inf when not
  *   positive
  * @distance: metres, when the meta's @has_distance
- * @vertical_offset: left minus right top/bottom edges, camera pixels
+ * @vertical_offset: left minus right top/bottom edges (their mean, or where
+ *   they differ by more than 2 px the one nearer the cameras' offset),
+ *   camera pixels
  * @left_box: x0, y0, x1, y1 of the object in the left camera, camera pixels
  * @right_box: the same in the right camera
  * @confidence: how sure the measurement is, 0..1 (0 when not valid): the
@@ -104,7 +106,9 @@ typedef struct
  *   the distance, +inf when the corrected disparity is not positive
  * @has_distance: @distance is known (baseline and hfov were set)
  * @distance: metres, when @has_distance
- * @vertical_offset: left minus right top/bottom extremities, camera pixels
+ * @vertical_offset: left minus right top/bottom extremities (their mean, or
+ *   where they differ by more than 2 px the one nearer the cameras' offset),
+ *   camera pixels
  * @left_motion: the left camera saw motion; @left_box is set
  * @right_motion: the right camera saw motion; @right_box is set
  * @left_box: x0, y0, x1, y1 of the left camera's motion, camera pixels
