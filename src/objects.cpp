@@ -702,12 +702,16 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
   // Whether the pictures, with texture to tell, fit less well than one
   // edge seen twice does.
   bool weak[2] = {false, false};
+  // Whether they fit nowhere near the pair: no edge of this mover seen
+  // twice.
+  bool unfit[2] = {false, false};
   for (int k = 0; k < 2 && views; k++) {
     if (!*valid[k]) continue;
     const Agreement a =
         extremity_agreement(*views, k, left_x[k], right_x[k], l.y0, l.y1, dy);
     if (!std::isfinite(a.correlation)) continue;
     weak[k] = a.correlation < kConfirmedEdgeAgreement;
+    unfit[k] = a.correlation < kMinimumExtremityAgreement;
     agrees[k] = fits_at_pair(a, kMinimumExtremityAgreement);
     refuted[k] = !agrees[k];
     if (pictures_refute) (*pictures_refute)[k] = refuted[k];
@@ -773,9 +777,15 @@ double confirm_extremity_pairs(const ReldispParams &params, int width,
     // at the tape's edge 2 px from where the pictures put it (frame 169).
     // Only the confirmed one stands.  A best shift at the search's end is
     // no place: the band still fits better further on, as the background
-    // it uncovers does.
+    // it uncovers does.  Nor does one whose pictures fit nowhere near it
+    // where the other's confirm it: a region joining a near walker's arm
+    // to a farther figure's side ended at the arm's tip in one view and
+    // 5 px in from it in the other, which a thin tip's threshold decides,
+    // and its pair read the farther figure's 5.5-7 px for 11-13 (the crowd
+    // at noise 2, frame 430, and with the right view 6 px lower, frame
+    // 195, where the pictures fit at 0.04 there and 0.95 6 px nearer).
     for (int k = 0; k < 2 && !refused; k++)
-      if (placed_inside[k] && agrees[1 - k]) *valid[k] = 0;
+      if ((placed_inside[k] || unfit[k]) && agrees[1 - k]) *valid[k] = 0;
     measure_pairs(params, width, o);
     return refused ? 0.0 : 1.0;
   }

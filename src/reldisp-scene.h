@@ -38,8 +38,8 @@ typedef enum
   /* One figure standing motionless at the stand distance: nothing moves,
    * so every report is false (noise, compression, flicker). */
   RELDISP_SCENARIO_STILL,
-  /* A plaza: six figures at 1.5 m to 8 m walking in different directions,
-   * entering and leaving the views (one camera sees them first), passing
+  /* A plaza: six figures at 1.5 m to 7 m walking in different directions
+   * and one at 8 m standing, waving an arm, entering and leaving the views (one camera sees them first), passing
    * behind one another, each casting a shadow on a textured floor, and a
    * long thin tape fluttering across the picture at 3.5 m. */
   RELDISP_SCENARIO_CROWD

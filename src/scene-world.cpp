@@ -57,7 +57,10 @@ int crowd_at(double t, Figure *out) {
   // Standing far off, waving.
   const double wave = (25 + 20 * std::sin(2 * kPi * 0.7 * t)) * kDeg;
   out[5] = {1.6, 8.0, 0.0, {8 * kDeg, wave}};
-  return 6;
+  // The farthest walker, passing behind the one at 6.5 m and in front of
+  // the waving one.
+  out[6] = walker(pace(t, 15.0, 0.85, 4.6), 7.0, t, 1.15, 5.0);
+  return 7;
 }
 
 }  // namespace

@@ -21,16 +21,9 @@ TOP = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(TOP, "docs", "img")
 
 
-def frame(name, frames, src="", reldisp="", width=640, height=480):
-    """Saves the last of `frames` output frames as OUT/name."""
-    tmp = tempfile.mkdtemp()
-    description = (
-        f"reldisptestsrc view=left num-buffers={frames} {src} ! "
-        f"video/x-raw,width={width},height={height} ! r.sink_left "
-        f"reldisptestsrc view=right num-buffers={frames} {src} ! "
-        f"video/x-raw,width={width},height={height} ! r.sink_right "
-        f"reldisp name=r baseline=0.08 hfov=60 {reldisp} ! videoconvert ! "
-        f"pngenc ! multifilesink location={tmp}/%04d.png")
+def keep_last(name, tmp, description):
+    """Plays description, which writes PNGs into tmp; keeps the last as
+    OUT/name."""
     pipeline = Gst.parse_launch(description)
     pipeline.set_state(Gst.State.PLAYING)
     msg = pipeline.get_bus().timed_pop_filtered(
@@ -42,6 +35,27 @@ def frame(name, frames, src="", reldisp="", width=640, height=480):
     shutil.copy(last, os.path.join(OUT, name))
     shutil.rmtree(tmp)
     print("wrote", os.path.join(OUT, name))
+
+
+def frame(name, frames, src="", reldisp="", width=640, height=480):
+    """Saves the last of `frames` output frames as OUT/name."""
+    tmp = tempfile.mkdtemp()
+    keep_last(name, tmp, (
+        f"reldisptestsrc view=left num-buffers={frames} {src} ! "
+        f"video/x-raw,width={width},height={height} ! r.sink_left "
+        f"reldisptestsrc view=right num-buffers={frames} {src} ! "
+        f"video/x-raw,width={width},height={height} ! r.sink_right "
+        f"reldisp name=r baseline=0.08 hfov=60 {reldisp} ! videoconvert ! "
+        f"pngenc ! multifilesink location={tmp}/%04d.png"))
+
+
+def source_frame(name, frames, src):
+    """Saves reldisptestsrc's left view, the last of `frames`, as OUT/name."""
+    tmp = tempfile.mkdtemp()
+    keep_last(name, tmp, (
+        f"reldisptestsrc view=left num-buffers={frames} {src} ! "
+        f"video/x-raw,width=640,height=480 ! videoconvert ! "
+        f"pngenc ! multifilesink location={tmp}/%04d.png"))
 
 
 def geometry():
@@ -86,6 +100,8 @@ def main():
     frame("annotated-frame.png", 31)
     frame("motion-masks.png", 31, reldisp="output=motion")
     frame("two-figures.png", 31, src="scenario=two")
+    # The crowd at t = 4.5 s, as the cameras see it.
+    source_frame("crowd.png", 136, "scenario=crowd")
     # Tuning, before and after (the motion output shows what counts).
     noisy = "noise=5"
     frame("tuning-threshold-low.png", 16, noisy, "output=motion threshold=4", width=320, height=240)

@@ -168,8 +168,8 @@ gst_reldisp_test_src_scenario_get_type (void)
           "One figure standing still at the stand distance (nothing moves)",
         "still"},
     {RELDISP_SCENARIO_CROWD,
-          "Six figures at 1.5 to 8 m walking in different directions, with "
-          "shadows and a fluttering tape", "crowd"},
+          "Six figures at 1.5 to 7 m walking in different directions and "
+          "one at 8 m waving, with shadows and a fluttering tape", "crowd"},
     {0, NULL, NULL}
   };
 

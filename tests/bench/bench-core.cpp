@@ -8,7 +8,7 @@
 //
 // A fourth line times the core on the first pair repeated (nothing moving),
 // the least it costs; a fifth with the frames copied into the core; a sixth
-// on 16 frames of reldisptestsrc's crowd scenario (six figures, a tape).
+// on 16 frames of reldisptestsrc's crowd scenario (seven figures, a tape).
 // --only-core times nothing else, for a profiler.
 //
 //   bench-core [--reps N] [--pairs N] [--only-core] [--size WxH]
@@ -59,7 +59,7 @@ Sequence render_sequence(int width, int height, int frames) {
   return s;
 }
 
-// The crowd scenario (reldisptestsrc's): six figures, a tape, shadows.
+// The crowd scenario (reldisptestsrc's): seven figures, a tape, shadows.
 Sequence render_crowd(int width, int height, int frames) {
   Sequence s{width, height, {}, {}};
   ReldispSceneParams params;
