@@ -64,6 +64,12 @@ constexpr double kAgreeFraction = 0.15;
 // that tell nothing.
 constexpr int kRunGap = 4;
 
+// A gap between two movers is at least this many reduced columns (6 px at
+// 640x480) on which at most kGapMovingSamples samples of the box's rows
+// move (the sensor noise's, a thin band crossing it).
+constexpr int kLeastGapColumns = 3;
+constexpr int kGapMovingSamples = 2;
+
 // A sample as kept: whether it moves (bit 8) and its luma (bits 0-7).
 constexpr uint16_t kMovingBit = 1u << 8;
 // Samples are read a run of this many reduced columns of a row at a time:
@@ -371,6 +377,29 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   const int cut = best_cut(sides, left_found, right_found);
   if (left_found < kLeastTelling || right_found < kLeastTelling) return NAN;
   return static_cast<double>((box.x0 + cut * kStripColumns) * scale_);
+}
+
+double DepthCheck::gap(const ReldispRegion &g, double x0, double x1) {
+  if (!ready()) return NAN;
+  const Box box = reduced_box(g);
+  const int a = std::max(box.x0, static_cast<int>(std::ceil(x0 / scale_)));
+  const int b = std::min(box.x1, static_cast<int>(x1 / scale_));
+  if (b - a < kLeastGapColumns) return NAN;
+  std::vector<int> moving(b - a, 0);
+  for (int y = box.y0; y < box.y1; y++) {
+    const uint16_t *row = sample_row(RELDISP_CAMERA_LEFT, y, a, b);
+    for (int x = a; x < b; x++) moving[x - a] += (row[x] & kMovingBit) != 0;
+  }
+  int widest = 0, widest_end = 0, run = 0;
+  for (int i = 0; i < b - a; i++) {
+    run = moving[i] <= kGapMovingSamples ? run + 1 : 0;
+    if (run > widest) {
+      widest = run;
+      widest_end = i + 1;
+    }
+  }
+  if (widest < kLeastGapColumns) return NAN;
+  return (a + widest_end - 0.5 * widest) * scale_;
 }
 
 double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {

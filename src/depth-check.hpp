@@ -64,6 +64,12 @@ class DepthCheck {
   double divide(const ReldispRegion &region, double left_disparity,
                 double right_disparity);
 
+  // Where the left view's region shows no motion across at least a few
+  // columns between columns x0 and x1 (px): the middle of the widest such
+  // gap (px), or NaN.  Two movers side by side that growing the moving
+  // blocks joined across the gap.
+  double gap(const ReldispRegion &region, double x0, double x1);
+
   // How far the mover whose extremity pair on side (0: the left-most, 1:
   // the right-most) of the left view's region is at this disparity (px)
   // reaches into it: the column where the strips pass from that depth to

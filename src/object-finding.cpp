@@ -404,6 +404,17 @@ bool strips_show_other(ObjectFinding &f, const ReldispObject &o, int side) {
          0;
 }
 
+// Whether the strips inward of both of an object's pairs bear them out
+// and fit no other disparity better.
+bool pairs_borne(ObjectFinding &f, const ReldispObject &o) {
+  using Support = reldisp::DepthCheck::Support;
+  for (int side : {0, 1})
+    if (pair_support(f, o, side) != Support::kBorne ||
+        strips_show_other(f, o, side))
+      return false;
+  return true;
+}
+
 // An object whose two pairs both stand, too far apart for one mover, that
 // the strips could not cut in two (divide_side_by_side: the farther mover
 // too narrow for them, the far figure's arm beside a walker passing it),
@@ -419,13 +430,8 @@ bool strips_show_other(ObjectFinding &f, const ReldispObject &o, int side) {
 // time offset not yet known were split, and the offset never known).
 bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
                          ReldispObject &farther) {
-  using Support = reldisp::DepthCheck::Support;
-  if (!pairs_part(o)) return false;
+  if (!pairs_part(o) || !pairs_borne(f, o)) return false;
   const int nearer = o.leftmost_disparity < o.rightmost_disparity ? 1 : 0;
-  for (int side : {nearer, 1 - nearer})
-    if (pair_support(f, o, side) != Support::kBorne ||
-        strips_show_other(f, o, side))
-      return false;
   const double d[2] = {o.leftmost_disparity, o.rightmost_disparity};
   // Two pairs apart may also be one mover's, seen by cameras whose time
   // offset is not yet known (by its speed times the offset): the farther
@@ -451,6 +457,23 @@ bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
     cut_in_two(f.params, width, cut, o, farther);
   else
     cut_in_two(f.params, width, cut, farther, o);
+  return true;
+}
+
+// An object whose two pairs both stand, too far apart for one mover, that
+// the strips could not cut in two (divide_side_by_side: depths too close
+// for them, 6.8 and 8.9 px for the crowd's walkers at 6.5 and 5 m), where
+// the left view's region shows no motion across a few columns between
+// them and the strips bear out both pairs: two movers that growing the
+// moving blocks joined across the gap, cut in it.  Not on pairs the strips
+// say nothing of, as split_farther_mover.
+bool divide_at_gap(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
+                   ReldispObject &o, ReldispObject &right_one) {
+  if (!pairs_part(o) || !pairs_borne(f, o)) return false;
+  const double cut = f.depth_check.gap(m.left, o.left.x0, o.left.x1);
+  if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return false;
+  right_one = o;
+  cut_in_two(f.params, width, cut, o, right_one);
   return true;
 }
 
@@ -605,7 +628,8 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
         pieces_left[n] = pieces_right[n] = 0;
         n++;
       } else if (together && n < RELDISP_MAX_OBJECTS &&
-                 split_farther_mover(f, width, o, result->objects[n])) {
+                 (divide_at_gap(f, m, width, o, result->objects[n]) ||
+                  split_farther_mover(f, width, o, result->objects[n]))) {
         evidence[n] = evidence[n - 1];
         pieces_left[n] = pieces_right[n] = 0;
         n++;

@@ -95,12 +95,14 @@ void test_crowd_pairs_within_a_pixel() {
 }
 
 // Each figure wholly in view and unoccluded is measured in 80 % of its
-// frames: the target, not met by all (docs/limitations.md).  The
-// far one waving an arm 6 px thick moves at most 2 px a frame; the
-// seventh walker, at 7 m, added so that six figures walk, passes close
-// beside the ones at 5 and 6.5 m and is one region with them in 22-34
-// frames each (the three at 77-79 %, the others 86-93 %).  The floors hold
-// what is met.  With six figures, over 20 s at noise 1: a tape at a figure's
+// frames: the target, met by the six walkers and not by the far
+// figure waving an arm 6 px thick that moves at most 2 px a frame
+// (docs/limitations.md), whose floor holds what is met.  The seventh
+// walker, at 7 m, added so that six figures walk, passes close beside the
+// ones at 5 and 6.5 m and was one region with them in 22-34 frames each
+// (the three at 77-79 %) until two movers whose pairs part were cut where
+// the region shows no motion between them (81-83 %).  With six figures,
+// over 20 s at noise 1: a tape at a figure's
 // head that stays a band, the rows it crosses left out at an extremity, and a
 // near figure in front of a far one keeping its own depth brought the
 // figure-frames measured from 615 of 1,268 to 748; movers found by their
@@ -114,8 +116,8 @@ void test_crowd_pairs_within_a_pixel() {
 // top found a block lower in one view, 121), and a track whose depth is in
 // doubt refusing no depth (123), and a farther mover followed before
 // keeping its pair in a nearer one's region (130); all figures from 960
-// of 1,268 figure-frames to 1,024.  With the seventh, 1,051 of 1,365.
-// A figure counts as measured where a
+// of 1,268 figure-frames to 1,024.  With the seventh, 1,051 of 1,365, and
+// with the cut at a gap 1,080.  A figure counts as measured where a
 // valid object over its columns reads its depth
 // (pair_check::measuring_object).
 void test_crowd_figures_measured() {
@@ -128,16 +130,16 @@ void test_crowd_figures_measured() {
     measured += tally.measured[k];
     visible += tally.visible[k];
   }
-  g_assert_cmpint(100 * measured, >=, 75 * visible);
+  g_assert_cmpint(100 * measured, >=, 78 * visible);
   for (int k = 0; k < kCrowdFigures; k++)
     if (k != kWavingFigure)
-      g_assert_cmpint(100 * tally.measured[k], >=, 75 * tally.visible[k]);
+      g_assert_cmpint(100 * tally.measured[k], >=, 80 * tally.visible[k]);
   g_assert_cmpint(100 * tally.measured[kWavingFigure], >=,
                   40 * tally.visible[kWavingFigure]);
   // Held objects: the waving figure through the turns of its wave, where
   // the two frames differenced show its arm in one place (measured or held
   // at its depth in 186 of its 266 frames, 130 measured; with the seventh
-  // walker passing in front of it, 151 of 232, 104 measured), and no held
+  // walker passing in front of it, 149 of 232, 112 measured), and no held
   // object more than 5 px from every figure in its columns (a depth held
   // past its mover: before held movers had to stay in place away from the
   // sides of the picture, 74 of 1,337), nor two over one another (one arm

@@ -603,38 +603,67 @@ std::vector<const ReldispObject *> valid_objects(const ReldispResult &r) {
   return found;
 }
 
-// Two textured movers side by side at other depths, touching in both
-// views, are one region each; the left-most pair is the one's, the
-// right-most the other's.  Their mean is a depth where nothing is: two
-// objects are reported, each at its own disparity from its own pair.
-void test_side_by_side_divided() {
-  // B at disparity 10 on the left, A at 15 in front of it on the right.
-  const Fill b_left{80, 170, 40, 160, 120, 1},
-      a_left{170, 200, 40, 160, 150, 2};
-  const Fill b_right{70, 160, 40, 160, 120, 1},
-      a_right{155, 185, 40, 160, 150, 2};
-  const ReldispResult r = analyse_fills({b_left, a_left}, {b_right, a_right});
+// Two textured movers, B over left-view columns [b0, b1) at disparity
+// b_disparity and A over [a0, a1) at a_disparity, on rows 40-160, analysed.
+ReldispResult analyse_side_by_side(int b0, int b1, int b_disparity, int a0,
+                                   int a1, int a_disparity) {
+  const Fill b_left{b0, b1, 40, 160, 120, 1}, a_left{a0, a1, 40, 160, 150, 2};
+  const Fill b_right{b0 - b_disparity, b1 - b_disparity, 40, 160, 120, 1},
+      a_right{a0 - a_disparity, a1 - a_disparity, 40, 160, 150, 2};
+  return analyse_fills({b_left, a_left}, {b_right, a_right});
+}
+
+// Two movers side by side in one region per view, the farther (less
+// disparity) on the left, reported as two valid objects: each at its own
+// disparity, its left-view box from its own outer edge (outer[0] and
+// outer[1]) to a cut within [cut0, cut1], its one pair that outer edge.
+void assert_cut_in_two(const ReldispResult &r, const double (&disparity)[2],
+                       const double (&outer)[2], double cut0, double cut1) {
   assert_one_region_per_view(r);
+  log_objects(r);
   std::vector<const ReldispObject *> found = valid_objects(r);
   g_assert_cmpuint(found.size(), ==, 2);
   std::sort(found.begin(), found.end(),
             [](const ReldispObject *x, const ReldispObject *y) {
               return x->raw_disparity < y->raw_disparity;
             });
-  const double disparity[2] = {10.0, 15.0};
-  // Each one's box is its own mover's side of the region (B [80, 170),
-  // A [170, 200) in the left view), cut within a strip (8 px).
-  const double cut = 170.0;
   for (int k = 0; k < 2; k++) {
     const ReldispObject &o = *found[k];
     g_assert_cmpfloat_with_epsilon(o.raw_disparity, disparity[k], 0.5);
-    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x1 : o.left.x0, cut, 8.0);
-    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x0 : o.left.x1,
-                                   k == 0 ? 80.0 : 200.0, 1.0);
-    // Its one pair is its own outer edge.
+    const double cut = k == 0 ? o.left.x1 : o.left.x0;
+    g_assert_cmpfloat(cut, >=, cut0);
+    g_assert_cmpfloat(cut, <=, cut1);
+    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x0 : o.left.x1, outer[k],
+                                   1.0);
     g_assert_true(k == 0 ? o.leftmost_valid && !o.rightmost_valid
                          : o.rightmost_valid && !o.leftmost_valid);
   }
+}
+
+// Two textured movers side by side at other depths, touching in both
+// views, are one region each; the left-most pair is the one's, the
+// right-most the other's.  Their mean is a depth where nothing is: two
+// objects are reported, each at its own disparity from its own pair.
+void test_side_by_side_divided() {
+  // B at disparity 10 on the left, A at 15 in front of it on the right.
+  // Each one's box is its own mover's side of the region (B [80, 170),
+  // A [170, 200) in the left view), cut within a strip (8 px).
+  assert_cut_in_two(analyse_side_by_side(80, 170, 10, 170, 200, 15),
+                    {10.0, 15.0}, {80.0, 200.0}, 170.0 - 8.0, 170.0 + 8.0);
+}
+
+// Two textured movers side by side 10 px apart, nearer together than
+// growing the moving blocks joins (one region each view), at depths 2 px
+// apart: their pairs part, but the strips, matched at half the width,
+// cannot tell 3 and 4 reduced px apart.  The columns without motion
+// between them divide them: each is an object at its own disparity, the
+// cut in the gap.  Without it the region was one object at the nearer
+// one's pair, its box over both.
+void test_side_by_side_across_a_gap() {
+  // B at disparity 6 on the left, A at 8 on the right, cut in the gap
+  // [150, 160) of the left view, give or take a reduced column.
+  assert_cut_in_two(analyse_side_by_side(80, 150, 6, 160, 220, 8), {6.0, 8.0},
+                    {80.0, 220.0}, 150.0 - 2.0, 160.0 + 2.0);
 }
 
 // Side by side again, the near one far nearer (30 px against 10): it
@@ -937,6 +966,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/far-disparity", test_far_disparity);
   g_test_add_func("/objects/stacked-movers-apart", test_stacked_movers_apart);
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
+  g_test_add_func("/objects/side-by-side-across-a-gap",
+                  test_side_by_side_across_a_gap);
   g_test_add_func("/objects/side-by-side-at-two-depths",
                   test_side_by_side_at_two_depths);
   g_test_add_func("/objects/near-edge-alone-paired",
