@@ -379,12 +379,13 @@ double DepthCheck::divide(const ReldispRegion &g, double left_disparity,
   return static_cast<double>((box.x0 + cut * kStripColumns) * scale_);
 }
 
-double DepthCheck::gap(const ReldispRegion &g, double x0, double x1) {
-  if (!ready()) return NAN;
+bool DepthCheck::gap(const ReldispRegion &g, double x0, double x1,
+                     double &gap_x0, double &gap_x1) {
+  if (!ready()) return false;
   const Box box = reduced_box(g);
   const int a = std::max(box.x0, static_cast<int>(std::ceil(x0 / scale_)));
   const int b = std::min(box.x1, static_cast<int>(x1 / scale_));
-  if (b - a < kLeastGapColumns) return NAN;
+  if (b - a < kLeastGapColumns) return false;
   std::vector<int> moving(b - a, 0);
   for (int y = box.y0; y < box.y1; y++) {
     const uint16_t *row = sample_row(RELDISP_CAMERA_LEFT, y, a, b);
@@ -398,8 +399,10 @@ double DepthCheck::gap(const ReldispRegion &g, double x0, double x1) {
       widest_end = i + 1;
     }
   }
-  if (widest < kLeastGapColumns) return NAN;
-  return (a + widest_end - 0.5 * widest) * scale_;
+  if (widest < kLeastGapColumns) return false;
+  gap_x0 = static_cast<double>((a + widest_end - widest) * scale_);
+  gap_x1 = static_cast<double>((a + widest_end) * scale_);
+  return true;
 }
 
 double DepthCheck::reach(const ReldispRegion &g, int side, double disparity) {

@@ -65,10 +65,11 @@ class DepthCheck {
                 double right_disparity);
 
   // Where the left view's region shows no motion across at least a few
-  // columns between columns x0 and x1 (px): the middle of the widest such
-  // gap (px), or NaN.  Two movers side by side that growing the moving
-  // blocks joined across the gap.
-  double gap(const ReldispRegion &region, double x0, double x1);
+  // columns between columns x0 and x1 (px): the widest such gap, from
+  // gap_x0 to gap_x1 (px); false when there is none.  Two movers side by
+  // side that growing the moving blocks joined across the gap.
+  bool gap(const ReldispRegion &region, double x0, double x1, double &gap_x0,
+           double &gap_x1);
 
   // How far the mover whose extremity pair on side (0: the left-most, 1:
   // the right-most) of the left view's region is at this disparity (px)

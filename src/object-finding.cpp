@@ -188,14 +188,18 @@ bool pairs_part(const ReldispObject &o) {
 // One object's two movers on either side of left-view column cut, each
 // with its own pair: left_one and right_one both hold the object, and
 // each keeps its outer pair; the cut is its box's other end, not a pair.
+// Where right_from is given, the right one begins there instead (the far
+// side of a gap between the two).
 void cut_in_two(const ReldispParams &p, int width, double cut,
-                ReldispObject &left_one, ReldispObject &right_one) {
+                ReldispObject &left_one, ReldispObject &right_one,
+                double right_from = NAN) {
+  if (!std::isfinite(right_from)) right_from = cut;
   left_one.left.x1 = cut;
   left_one.right.x1 = cut - left_one.leftmost_disparity;
   left_one.rightmost_valid = 0;
   left_one.rightmost_disparity = left_one.leftmost_disparity;
-  right_one.left.x0 = cut;
-  right_one.right.x0 = cut - right_one.rightmost_disparity;
+  right_one.left.x0 = right_from;
+  right_one.right.x0 = right_from - right_one.rightmost_disparity;
   right_one.leftmost_valid = 0;
   right_one.leftmost_disparity = right_one.rightmost_disparity;
   reldisp::measure_pairs(p, width, left_one);
@@ -470,10 +474,12 @@ bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
 bool divide_at_gap(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
                    ReldispObject &o, ReldispObject &right_one) {
   if (!pairs_part(o) || !pairs_borne(f, o)) return false;
-  const double cut = f.depth_check.gap(m.left, o.left.x0, o.left.x1);
-  if (!std::isfinite(cut) || cut <= o.left.x0 || cut >= o.left.x1) return false;
+  double gap_x0, gap_x1;
+  if (!f.depth_check.gap(m.left, o.left.x0, o.left.x1, gap_x0, gap_x1) ||
+      gap_x0 <= o.left.x0 || gap_x1 >= o.left.x1)
+    return false;
   right_one = o;
-  cut_in_two(f.params, width, cut, o, right_one);
+  cut_in_two(f.params, width, gap_x0, o, right_one, gap_x1);
   return true;
 }
 

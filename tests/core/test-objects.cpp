@@ -616,9 +616,11 @@ ReldispResult analyse_side_by_side(int b0, int b1, int b_disparity, int a0,
 // Two movers side by side in one region per view, the farther (less
 // disparity) on the left, reported as two valid objects: each at its own
 // disparity, its left-view box from its own outer edge (outer[0] and
-// outer[1]) to a cut within [cut0, cut1], its one pair that outer edge.
+// outer[1]) to within slack px of its inner one (inner[0], inner[1]), its
+// one pair that outer edge.
 void assert_cut_in_two(const ReldispResult &r, const double (&disparity)[2],
-                       const double (&outer)[2], double cut0, double cut1) {
+                       const double (&outer)[2], const double (&inner)[2],
+                       double slack) {
   assert_one_region_per_view(r);
   log_objects(r);
   std::vector<const ReldispObject *> found = valid_objects(r);
@@ -630,9 +632,8 @@ void assert_cut_in_two(const ReldispResult &r, const double (&disparity)[2],
   for (int k = 0; k < 2; k++) {
     const ReldispObject &o = *found[k];
     g_assert_cmpfloat_with_epsilon(o.raw_disparity, disparity[k], 0.5);
-    const double cut = k == 0 ? o.left.x1 : o.left.x0;
-    g_assert_cmpfloat(cut, >=, cut0);
-    g_assert_cmpfloat(cut, <=, cut1);
+    g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x1 : o.left.x0, inner[k],
+                                   slack);
     g_assert_cmpfloat_with_epsilon(k == 0 ? o.left.x0 : o.left.x1, outer[k],
                                    1.0);
     g_assert_true(k == 0 ? o.leftmost_valid && !o.rightmost_valid
@@ -649,21 +650,22 @@ void test_side_by_side_divided() {
   // Each one's box is its own mover's side of the region (B [80, 170),
   // A [170, 200) in the left view), cut within a strip (8 px).
   assert_cut_in_two(analyse_side_by_side(80, 170, 10, 170, 200, 15),
-                    {10.0, 15.0}, {80.0, 200.0}, 170.0 - 8.0, 170.0 + 8.0);
+                    {10.0, 15.0}, {80.0, 200.0}, {170.0, 170.0}, 8.0);
 }
 
 // Two textured movers side by side 10 px apart, nearer together than
 // growing the moving blocks joins (one region each view), at depths 2 px
 // apart: their pairs part, but the strips, matched at half the width,
 // cannot tell 3 and 4 reduced px apart.  The columns without motion
-// between them divide them: each is an object at its own disparity, the
-// cut in the gap.  Without it the region was one object at the nearer
-// one's pair, its box over both.
+// between them divide them: each is an object at its own disparity, its
+// box up to its side of the gap.  Without it the region was one object at
+// the nearer one's pair, its box over both.
 void test_side_by_side_across_a_gap() {
-  // B at disparity 6 on the left, A at 8 on the right, cut in the gap
-  // [150, 160) of the left view, give or take a reduced column.
+  // B at disparity 6 on the left, A at 8 on the right; each box ends at
+  // its side of the gap [150, 160) in the left view, give or take a
+  // reduced column.
   assert_cut_in_two(analyse_side_by_side(80, 150, 6, 160, 220, 8), {6.0, 8.0},
-                    {80.0, 220.0}, 150.0 - 2.0, 160.0 + 2.0);
+                    {80.0, 220.0}, {150.0, 160.0}, 2.0);
 }
 
 // Side by side again, the near one far nearer (30 px against 10): it
