@@ -119,6 +119,10 @@ constexpr double kOnePairConfidence = 0.7;
 constexpr double kSameDepthPixels = 1.5;
 constexpr double kSameDepthFraction = 0.06;
 constexpr double kSameDepthGap = 5.0;
+// Nor are two pieces one mover when together they are wider than this many
+// times their disparity: 1.3 m for cameras 8 cm apart, two walkers side by
+// side and not one with its arms out.
+constexpr double kSameDepthWidth = 16.0;
 
 // The disparity a pair of regions suggests: from an extremity pair clear of
 // the borders where there is one, else from the centres.
@@ -378,7 +382,8 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
         std::max({static_cast<double>(params.merge_distance), wa, wb,
                   kSameDepthGap * std::max(da, db)});
     const bool beside =
-        overlap >= kMinimumRowOverlap * shorter && gap <= allowed_gap;
+        overlap >= kMinimumRowOverlap * shorter && gap <= allowed_gap &&
+        b.left.x1 - a.left.x0 <= kSameDepthWidth * std::max(da, db);
     if (!same_depth || !beside) {
       k++;
       continue;

@@ -19,7 +19,7 @@ core_suites = {
     'vertical-offset-used', 'unmatched-region',
     'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
     'side-by-side-divided', 'side-by-side-across-a-gap',
-    'side-by-side-at-two-depths',
+    'side-by-side-at-one-depth-apart', 'side-by-side-at-two-depths',
     'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',
     'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
     'sliver-not-paired', 'pairs-agree-within-a-pixel',

@@ -117,7 +117,8 @@ void test_crowd_pairs_within_a_pixel() {
 // doubt refusing no depth (123), and a farther mover followed before
 // keeping its pair in a nearer one's region (130); all figures from 960
 // of 1,268 figure-frames to 1,024.  With the seventh, 1,051 of 1,365, and
-// with the cut at a gap 1,084.  A figure counts as measured where a
+// with the cut at a gap 1,084; with regions wider together than 16 times
+// their disparity not joined, 1,092.  A figure counts as measured where a
 // valid object over its columns reads its depth
 // (pair_check::measuring_object).
 void test_crowd_figures_measured() {
@@ -139,7 +140,7 @@ void test_crowd_figures_measured() {
   // Held objects: the waving figure through the turns of its wave, where
   // the two frames differenced show its arm in one place (measured or held
   // at its depth in 186 of its 266 frames, 130 measured; with the seventh
-  // walker passing in front of it, 155 of 232, 116 measured), and no held
+  // walker passing in front of it, 154 of 232, 116 measured), and no held
   // object more than 5 px from every figure in its columns (a depth held
   // past its mover: before held movers had to stay in place away from the
   // sides of the picture, 74 of 1,337), nor two over one another (one arm

@@ -668,6 +668,24 @@ void test_side_by_side_across_a_gap() {
                     {80.0, 220.0}, {150.0, 160.0}, 2.0);
 }
 
+// Two movers at one depth (6 px) 30 px apart, further than growing the
+// moving blocks joins: two regions each view.  Within the wider one's
+// width of each other they were joined as the pieces of one mover (two
+// arms beside a still torso); together 150 px wide, 25 times their
+// disparity (2 m for cameras 8 cm apart), they are two movers, two objects.
+void test_side_by_side_at_one_depth_apart() {
+  const ReldispResult r = analyse_side_by_side(80, 140, 6, 170, 230, 6);
+  log_objects(r);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_LEFT], ==, 2);
+  g_assert_cmpuint(r.n_regions[RELDISP_CAMERA_RIGHT], ==, 2);
+  const std::vector<const ReldispObject *> found = valid_objects(r);
+  g_assert_cmpuint(found.size(), ==, 2);
+  for (const ReldispObject *o : found) {
+    g_assert_cmpfloat_with_epsilon(o->raw_disparity, 6.0, 0.5);
+    g_assert_cmpfloat(o->left.x1 - o->left.x0, <=, 60.0 + 2.0);
+  }
+}
+
 // Side by side again, the near one far nearer (30 px against 10): it
 // hides 20 px more of the far one in the right view, so the region is
 // 20 px narrower there than in the left view, more than one mover's depth
@@ -922,17 +940,19 @@ void test_rows_offset_of_boxes() {
 }
 
 // A small mover beside a wide one that the right border cuts off, at the
-// same depth and on shared rows, 40 px apart: the cut region's width is no
-// mover's size, so the small one is not taken for a piece of it (the far
-// waving figure's arm beside two walkers leaving the crowd's view) and is
-// measured on its own.  Whole, as wide, the same two are one mover's
-// pieces (an arm swung out beside a torso).
+// same depth (7 px) and on shared rows, 40 px apart: the cut region's width
+// is no mover's size, so the small one is not taken for a piece of it (the
+// far waving figure's arm beside two walkers leaving the crowd's view) and
+// is measured on its own.  Whole, as wide, the same two are one mover's
+// pieces (an arm swung out beside a torso), 100 px together, within 16
+// times their disparity.  At 5 px, where this was first drawn, they are
+// too wide together for one mover.
 void test_cut_region_not_a_size() {
   auto analyse = [](int wide_x1) {
     const Fill small_left{210, 220, 80, 100, 90, 4},
         wide_left{260, wide_x1, 40, 190, 170, 5};
-    const Fill small_right{205, 215, 80, 100, 90, 4},
-        wide_right{255, wide_x1 - 5, 40, 190, 170, 5};
+    const Fill small_right{203, 213, 80, 100, 90, 4},
+        wide_right{253, wide_x1 - 7, 40, 190, 170, 5};
     return analyse_fills({small_left, wide_left}, {small_right, wide_right});
   };
   const ReldispResult cut = analyse(320);
@@ -942,7 +962,7 @@ void test_cut_region_not_a_size() {
     if (cut.objects[k].left.x1 <= 225.0) small = &cut.objects[k];
   g_assert_nonnull(small);
   g_assert_true(small->valid);
-  g_assert_cmpfloat_with_epsilon(small->raw_disparity, 5.0, 0.5);
+  g_assert_cmpfloat_with_epsilon(small->raw_disparity, 7.0, 0.5);
 
   const ReldispResult whole = analyse(310);
   log_objects(whole);
@@ -970,6 +990,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/objects/side-by-side-divided", test_side_by_side_divided);
   g_test_add_func("/objects/side-by-side-across-a-gap",
                   test_side_by_side_across_a_gap);
+  g_test_add_func("/objects/side-by-side-at-one-depth-apart",
+                  test_side_by_side_at_one_depth_apart);
   g_test_add_func("/objects/side-by-side-at-two-depths",
                   test_side_by_side_at_two_depths);
   g_test_add_func("/objects/near-edge-alone-paired",
