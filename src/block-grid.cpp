@@ -30,6 +30,9 @@ void BlockGrid::mark_moving(const FramePair &pair, uint16_t gain_q8,
 }
 
 void BlockComponent::take_in(const BlockComponent &o) {
+  // A side stays divided where what is taken in does not reach past it.
+  if (o.active_x0 < active_x0) divided_left = o.divided_left;
+  if (o.active_x1 > active_x1) divided_right = o.divided_right;
   x0 = std::min(x0, o.x0);
   y0 = std::min(y0, o.y0);
   x1 = std::max(x1, o.x1);
@@ -145,6 +148,13 @@ bool long_thin(const BlockComponent &c) {
   return c.active_x1 - c.active_x0 >= kLongThin * (c.active_y1 - c.active_y0);
 }
 
+// Whether b reaches past a side where a was divided from another mover:
+// joined, they would join what the division parted.
+bool reaches_past_division(const BlockComponent &a, const BlockComponent &b) {
+  return (a.divided_left && b.active_x0 < a.active_x0) ||
+         (a.divided_right && b.active_x1 > a.active_x1);
+}
+
 // Whether a and b, sharing columns, are one mover: their boxes overlap or
 // touch (pieces stacked up), or one of them is too little to be a mover of
 // its own.  Columns alone do not join two movers: one further up or down
@@ -154,7 +164,8 @@ bool long_thin(const BlockComponent &c) {
 // it): each would join every mover under it into one.
 bool one_mover(const BlockComponent &a, const BlockComponent &b,
                int least_blocks) {
-  if (b.x1 <= a.x0 || b.x0 >= a.x1) return false;
+  if (b.x1 <= a.x0 || b.x0 >= a.x1 || a.band || b.band) return false;
+  if (reaches_past_division(a, b) || reaches_past_division(b, a)) return false;
   if ((long_thin(a) && a.moving_blocks >= least_blocks) ||
       (long_thin(b) && b.moving_blocks >= least_blocks))
     return false;
@@ -257,19 +268,7 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
   component_of.assign(runs_.size(), -1);
   for (size_t i = 0; i < runs_.size(); i++) {
     const int r = root(static_cast<int>(i));
-    const Run &run = runs_[i];
-    // The run's moving blocks; a run grown from the rows around it has none.
-    const uint64_t *moving = mover_row(run.y);
-    const int first = std::min(run.x1, next_bit(moving, nw, run.x0, true));
-    const int last = first < run.x1 ? last_bit_before(moving, run.x1) : -1;
-    BlockComponent piece{run.x0, run.y, run.x1, run.y + 1, bx, by, 0, 0, 0};
-    if (first <= last) {
-      piece.active_x0 = first;
-      piece.active_y0 = run.y;
-      piece.active_x1 = last + 1;
-      piece.active_y1 = run.y + 1;
-      piece.moving_blocks = count_bits(moving, first, last + 1);
-    }
+    const BlockComponent piece = run_piece(runs_[i]);
     int &c = component_of[r];
     if (c < 0) {
       c = static_cast<int>(components_.size());
@@ -279,6 +278,9 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
     }
     runs_[i].parent = r;  // flattened: a run's root names its component
   }
+  run_component_.resize(runs_.size());
+  for (size_t i = 0; i < runs_.size(); i++)
+    run_component_[i] = component_of[runs_[i].parent];
   if (single_region && components_.size() > 1) {
     BlockComponent all = components_[0];
     for (const BlockComponent &c : components_) all.take_in(c);
@@ -287,16 +289,37 @@ void BlockGrid::find_components(int merge_blocks, bool single_region) {
     return;
   }
 
+  divide_components();
   join_movers();
   if (has_bands_) add_band_component();
 }
 
+int BlockGrid::least_mover_blocks() const {
+  return std::max(1, kLeastMoverBlocks * blocks_x_ / kLeastMoverWidth);
+}
+
+BlockComponent BlockGrid::run_piece(const Run &run) const {
+  // The run's moving blocks; a run grown from the rows around it has none.
+  const uint64_t *moving = mover_row(run.y);
+  const int first =
+      std::min(run.x1, next_bit(moving, block_words_, run.x0, true));
+  const int last = first < run.x1 ? last_bit_before(moving, run.x1) : -1;
+  BlockComponent piece{run.x0,    run.y, run.x1, run.y + 1, blocks_x_,
+                       blocks_y_, 0,     0,      0};
+  if (first <= last) {
+    piece.active_x0 = first;
+    piece.active_y0 = run.y;
+    piece.active_x1 = last + 1;
+    piece.active_y1 = run.y + 1;
+    piece.moving_blocks = count_bits(moving, first, last + 1);
+  }
+  return piece;
+}
+
 void BlockGrid::join_movers() {
-  const std::vector<int> &component_of = scratch_index_;
   // Joined where they are one mover (one_mover), then again where what
   // was joined makes one.
-  const int least_blocks =
-      std::max(1, kLeastMoverBlocks * blocks_x_ / kLeastMoverWidth);
+  const int least_blocks = least_mover_blocks();
   std::vector<int> &merged_into = scratch_merge_;
   merged_into.resize(components_.size());
   for (size_t i = 0; i < components_.size(); i++)
@@ -329,9 +352,7 @@ void BlockGrid::join_movers() {
     while (merged_into[c] != c) c = merged_into[c];
     return renumbered[c];
   };
-  run_component_.resize(runs_.size());
-  for (size_t i = 0; i < runs_.size(); i++)
-    run_component_[i] = final_of(component_of[runs_[i].parent]);
+  for (int &c : run_component_) c = final_of(c);
   components_.resize(kept);
 }
 

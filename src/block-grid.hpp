@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "frame-pair.hpp"
@@ -33,7 +34,19 @@ struct BlockComponent {
   int active_x0, active_y0, active_x1, active_y1;
   int moving_blocks;
   bool band = false;
+  // Whether its moving blocks reach a side where it was divided from
+  // another mover (block-division.cpp): what ends there is the division,
+  // not the mover, as at a border of the picture.
+  bool divided_left = false, divided_right = false;
   void take_in(const BlockComponent &o);
+};
+
+// Where a component is divided (block-division.cpp): the columns at which
+// its parts begin, and the columns [x0, x1) of the thin movers passing it,
+// which are parts of their own that are not measured, as bands are not.
+struct ComponentDivision {
+  std::vector<int> cuts;
+  std::vector<std::pair<int, int>> passing;
 };
 
 class BlockGrid {
@@ -72,6 +85,12 @@ class BlockGrid {
   void moving_block_areas(int label, const int (*rects)[4], int n_rects,
                           uint64_t *areas) const;
 
+  // How many columns of [x0, x1) hold no moving block of a mover on rows
+  // [y0, y1) (clipped to the grid).
+  int clear_columns(int x0, int x1, int y0, int y1) const;
+  // How many rows the moving blocks of the movers in columns [x0, x1) span.
+  int moving_rows(int x0, int x1) const;
+
  private:
   struct Run {
     int y, x0, x1;  // [x0, x1) in blocks
@@ -85,6 +104,24 @@ class BlockGrid {
     return (has_bands_ ? mover_bits_.data() : moving_bits_.data()) +
            static_cast<size_t>(by) * block_words_;
   }
+  // The fewest moving blocks a mover of its own has at this grid's width.
+  int least_mover_blocks() const;
+  // A run's grown blocks and its moving blocks as a component of its own.
+  BlockComponent run_piece(const Run &run) const;
+  // Divides the components that hold several movers side by side, or a
+  // mover and a long thin one passing it, along columns; in place, the
+  // runs relabelled (block-division.cpp).
+  void divide_components();
+  // Per column [x0, x0 + width) of the runs runs[0, n_runs) (row by row):
+  // its moving blocks, and the first and one past the last row they lie on
+  // (blocks_y and 0 for none).
+  void column_profile(const int *runs, int n_runs, int x0, int width,
+                      std::vector<int> &count, std::vector<int> &top,
+                      std::vector<int> &bottom);
+  // Splits component c along columns: its runs runs_of[begin, end) and
+  // the parts they make.
+  void split_component(int c, const ComponentDivision &division,
+                       const std::vector<int> &runs_of, int begin, int end);
   // Joins the components that are one mover into regions, in place, and
   // relabels the runs.
   void join_movers();
@@ -111,6 +148,7 @@ class BlockGrid {
   std::vector<int> scratch_index_;
   std::vector<int> scratch_merge_;
   std::vector<int> scratch_renumber_;
+  std::vector<uint64_t> profile_planes_;  // column_profile()'s
   std::vector<BlockComponent> components_;
 };
 

@@ -44,6 +44,10 @@ constexpr double kMaxCompressionSpread = 3.0;
 // this bright.
 constexpr double kDarkLevel = 32.0;
 
+// A region divided from another mover (block-division.cpp) is one of its
+// own when at least this many rows high (px).
+constexpr double kLeastDividedRows = 16.0;
+
 }  // namespace
 
 namespace {
@@ -264,9 +268,19 @@ void CameraMotion::analyse(const ReldispPlane &frame,
     if (regions.size() >= static_cast<size_t>(kMaxRegions)) break;
     if (components[i].band) continue;
     ReldispRegion region;
-    if (profiler_.measure(input, boxes_[i], std::min<int>(i, kNoLabel - 1),
-                          settings, mask, mask_stride, region))
-      regions.push_back(region);
+    if (!profiler_.measure(input, boxes_[i], std::min<int>(i, kNoLabel - 1),
+                           settings, mask, mask_stride, region))
+      continue;
+    // What a division leaves a few rows high is what its blocks held above
+    // the pixels' threshold: noise, a sliver, no mover of its own.
+    const bool divided =
+        components[i].divided_left || components[i].divided_right;
+    if (divided && region.y1 - region.y0 < kLeastDividedRows) continue;
+    region.left_divided = components[i].divided_left;
+    region.right_divided = components[i].divided_right;
+    region.left_at_border |= region.left_divided;
+    region.right_at_border |= region.right_divided;
+    regions.push_back(region);
   }
   std::sort(regions.begin(), regions.end(),
             [](const ReldispRegion &a, const ReldispRegion &b) {
@@ -306,6 +320,8 @@ void set_motion_box(ReldispCameraMotion &m, const ReldispRegion &region) {
   m.right_at_border = region.right_at_border;
   m.top_at_border = region.top_at_border;
   m.bottom_at_border = region.bottom_at_border;
+  m.left_divided = region.left_divided;
+  m.right_divided = region.right_divided;
 }
 
 ReldispRegion region_union(const ReldispRegion *regions, size_t n) {
@@ -315,10 +331,12 @@ ReldispRegion region_union(const ReldispRegion *regions, size_t n) {
     if (g.x0 < u.x0) {
       u.x0 = g.x0;
       u.left_at_border = g.left_at_border;
+      u.left_divided = g.left_divided;
     }
     if (g.x1 > u.x1) {
       u.x1 = g.x1;
       u.right_at_border = g.right_at_border;
+      u.right_divided = g.right_divided;
     }
     if (g.y0 < u.y0) {
       u.y0 = g.y0;

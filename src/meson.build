@@ -4,6 +4,7 @@ reldisp_core_sources = files(
   'scene.cpp',
   'scene-world.cpp',
   'camera-motion.cpp',
+  'block-division.cpp',
   'block-grid.cpp',
   'depth-check.cpp',
   'thin-bands.cpp',

@@ -411,6 +411,7 @@ bool RegionProfiler::measure(const ProfileInput &in, const PixelBox &box,
   region.right_at_border = w - 1 - (box.x0 + last_column) <= margin;
   region.top_at_border = box.y0 + first_row <= margin;
   region.bottom_at_border = h - 1 - (box.y0 + last_row) <= margin;
+  region.left_divided = region.right_divided = 0;
   region.object = -1;
   return true;
 }

@@ -27,6 +27,36 @@ constexpr double kTogetherSkew = 1e-3;
 // depth of the pictures inward of them.
 constexpr double kDoubtfulEvidence = 0.5;
 
+// A division's columns in one view lie within this many px of the same
+// place's in the other where both views were divided alike (a block or
+// two, each view's blocks on its own grid).
+constexpr double kDivisionAgreement = 8.0;
+
+// A pair beside a side ended by a division stands where the division's
+// columns agree with it: each view divided alike, at one mover's depth.
+// Where they do not, the views were divided differently, and the pair may
+// join one view's mover to another's (a walker beside a tape: the right
+// view's region ended 44 px short of the left view's).
+void check_beside_division(ReldispObject &object) {
+  int *valid[2] = {&object.leftmost_valid, &object.rightmost_valid};
+  const double disparity[2] = {object.leftmost_disparity,
+                               object.rightmost_disparity};
+  const ReldispCameraMotion &l = object.left, &r = object.right;
+  // Divided in either view, and at no border of the picture in either.
+  const bool divided[2] = {(l.left_divided || r.left_divided) &&
+                               l.left_at_border == l.left_divided &&
+                               r.left_at_border == r.left_divided,
+                           (l.right_divided || r.right_divided) &&
+                               l.right_at_border == l.right_divided &&
+                               r.right_at_border == r.right_divided};
+  for (int side = 0; side < 2; side++) {
+    const int other = 1 - side;
+    if (divided[side] && *valid[other] &&
+        std::fabs(disparity[side] - disparity[other]) > kDivisionAgreement)
+      *valid[other] = 0;
+  }
+}
+
 // The object of one region per camera (or of each camera's whole motion):
 // its boxes, and the pairs that can be compared.
 void fill_object(const ReldispParams &p, int width,
@@ -60,6 +90,7 @@ void fill_object(const ReldispParams &p, int width,
       comparable && !left.left_at_border && !right.left_at_border;
   object.rightmost_valid =
       comparable && !left.right_at_border && !right.right_at_border;
+  check_beside_division(object);
 
   object.vertical_offset =
       reldisp::boxes_vertical_offset(left.y0 - right.y0, !top_clipped,
@@ -318,6 +349,8 @@ bool measure_run(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
   inner.right.x1 = edges[1] - refined[1];
   inner.left.left_at_border = inner.right.left_at_border = at_border[0];
   inner.left.right_at_border = inner.right.right_at_border = at_border[1];
+  inner.left.left_divided = inner.right.left_divided = 0;
+  inner.left.right_divided = inner.right.right_divided = 0;
   inner.leftmost_disparity = refined[0];
   inner.rightmost_disparity = refined[1];
   inner.leftmost_valid = found[0];
@@ -526,11 +559,13 @@ void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
     o.right.x1 = cut - d;
     o.rightmost_disparity = d;
     o.left.right_at_border = o.right.right_at_border = 0;
+    o.left.right_divided = o.right.right_divided = 0;
   } else {
     o.left.x0 = cut;
     o.right.x0 = cut - d;
     o.leftmost_disparity = d;
     o.left.left_at_border = o.right.left_at_border = 0;
+    o.left.left_divided = o.right.left_divided = 0;
   }
 }
 

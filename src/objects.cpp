@@ -384,7 +384,11 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
     const bool beside =
         overlap >= kMinimumRowOverlap * shorter && gap <= allowed_gap &&
         b.left.x1 - a.left.x0 <= kSameDepthWidth * std::max(da, db);
-    if (!same_depth || !beside) {
+    // Divided from each other as two movers (block-division.cpp) in
+    // either view, they are not one mover's pieces.
+    const bool divided = a.left.right_divided || a.right.right_divided ||
+                         b.left.left_divided || b.right.left_divided;
+    if (!same_depth || !beside || divided) {
       k++;
       continue;
     }

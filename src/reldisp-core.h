@@ -183,11 +183,17 @@ typedef struct
    * asked for; for larger ones counted along the edges and estimated inside
    * (docs/core.md). */
   uint32_t moving_pixels;
-  /* Booleans: the extremity lies within border_margin px of that edge. */
+  /* Booleans: the extremity there is not the mover's own end: it lies
+   * within border_margin px of that edge of the picture, or (the
+   * *_divided ones) where the motion was divided from another mover it
+   * touched, a tape passing it or a person beside it (docs/how-it-works.md,
+   * step 6). */
   int left_at_border;
   int right_at_border;
   int top_at_border;
   int bottom_at_border;
+  int left_divided;
+  int right_divided;
   /* Threshold used on the filtered difference, and the estimated standard
    * deviation of the temporal difference noise (grey levels). */
   double threshold;
@@ -211,6 +217,8 @@ typedef struct
   int right_at_border;
   int top_at_border;
   int bottom_at_border;
+  int left_divided;
+  int right_divided;
   /* Index in ReldispResult.objects of the object it belongs to (one object
    * may have several neighbouring regions, the pieces of one mover, and a
    * region may hold a nearer mover found at its own depth as well); -1 when

@@ -52,6 +52,10 @@ core_suites = {
     'prefers-the-nearer-depth', 'runs-inside',
     'runs-short-mover-in-tall-region',
   ]],
+  'division' : ['test-division.cpp', 60, [
+    'side-by-side-divided', 'tape-passing-a-mover', 'arm-stays-with-its-body',
+    'hand-beside-a-body-stays',
+  ]],
   'shape' : ['test-shape.cpp', 60, [
     'at-disparity', 'narrow-pairs-from-shape',
   ]],

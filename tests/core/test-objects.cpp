@@ -604,12 +604,13 @@ std::vector<const ReldispObject *> valid_objects(const ReldispResult &r) {
 }
 
 // Two textured movers, B over left-view columns [b0, b1) at disparity
-// b_disparity and A over [a0, a1) at a_disparity, on rows 40-160, analysed.
+// b_disparity on rows 40-160 and A over [a0, a1) at a_disparity on rows
+// [a_y0, 160), analysed.
 ReldispResult analyse_side_by_side(int b0, int b1, int b_disparity, int a0,
-                                   int a1, int a_disparity) {
-  const Fill b_left{b0, b1, 40, 160, 120, 1}, a_left{a0, a1, 40, 160, 150, 2};
+                                   int a1, int a_disparity, int a_y0 = 40) {
+  const Fill b_left{b0, b1, 40, 160, 120, 1}, a_left{a0, a1, a_y0, 160, 150, 2};
   const Fill b_right{b0 - b_disparity, b1 - b_disparity, 40, 160, 120, 1},
-      a_right{a0 - a_disparity, a1 - a_disparity, 40, 160, 150, 2};
+      a_right{a0 - a_disparity, a1 - a_disparity, a_y0, 160, 150, 2};
   return analyse_fills({b_left, a_left}, {b_right, a_right});
 }
 
@@ -659,13 +660,15 @@ void test_side_by_side_divided() {
 // cannot tell 3 and 4 reduced px apart.  The columns without motion
 // between them divide them: each is an object at its own disparity, its
 // box up to its side of the gap.  Without it the region was one object at
-// the nearer one's pair, its box over both.
+// the nearer one's pair, its box over both.  A is half B's height, so the
+// motion is not divided before (two movers alike in height are:
+// core/division/side-by-side-divided).
 void test_side_by_side_across_a_gap() {
   // B at disparity 6 on the left, A at 8 on the right; each box ends at
   // its side of the gap [150, 160) in the left view, give or take a
   // reduced column.
-  assert_cut_in_two(analyse_side_by_side(80, 150, 6, 160, 220, 8), {6.0, 8.0},
-                    {80.0, 220.0}, {150.0, 160.0}, 2.0);
+  assert_cut_in_two(analyse_side_by_side(80, 150, 6, 160, 220, 8, 100),
+                    {6.0, 8.0}, {80.0, 220.0}, {150.0, 160.0}, 2.0);
 }
 
 // Two movers at one depth (6 px) 30 px apart, further than growing the
