@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "bit-rows.hpp"
 #include "block-grid.hpp"
 
 namespace reldisp {
@@ -176,14 +177,6 @@ ComponentDivision division_of(const std::vector<Stretch> &stretches,
   return division;
 }
 
-// The bits of word i of a row that lie in columns [x0, x1).
-uint64_t columns_in_word(int i, int x0, int x1) {
-  const int lo = std::max(0, x0 - 64 * i), hi = std::min(64, x1 - 64 * i);
-  if (hi <= lo) return 0;
-  const uint64_t below_hi = hi == 64 ? ~uint64_t{0} : (uint64_t{1} << hi) - 1;
-  return below_hi & (~uint64_t{0} << lo);
-}
-
 // Drops the cuts that would leave a part without moving blocks (count per
 // column from x0, as for stretches_of()).
 void drop_empty_parts(int x0, const std::vector<int> &count,
@@ -216,31 +209,33 @@ void BlockGrid::divide_components() {
                                                  kReferenceBlocks / 2) /
                                                     kReferenceBlocks)};
   const size_t n_components = components_.size();
+  // Only a component with a mover's blocks and room for two is looked at.
+  auto examined = [&](const BlockComponent &comp) {
+    return comp.moving_blocks >= least_blocks &&
+           comp.active_x1 - comp.active_x0 >= 2 * kLeastGapColumns + 2;
+  };
+  if (std::none_of(components_.begin(), components_.end(), examined)) return;
   // The runs of each component, in order of component.
-  std::vector<int> first(n_components + 1, 0);
-  for (int c : run_component_) first[c + 1]++;
-  for (size_t c = 0; c < n_components; c++) first[c + 1] += first[c];
-  std::vector<int> runs_of(runs_.size());
-  {
-    std::vector<int> next(first.begin(), first.end() - 1);
-    for (size_t i = 0; i < runs_.size(); i++)
-      runs_of[next[run_component_[i]]++] = static_cast<int>(i);
-  }
-  std::vector<int> count, top, bottom;
+  DivisionScratch &d = division_scratch_;
+  d.first.assign(n_components + 1, 0);
+  for (int c : run_component_) d.first[c + 1]++;
+  for (size_t c = 0; c < n_components; c++) d.first[c + 1] += d.first[c];
+  d.runs_of.resize(runs_.size());
+  d.next.assign(d.first.begin(), d.first.end() - 1);
+  for (size_t i = 0; i < runs_.size(); i++)
+    d.runs_of[d.next[run_component_[i]]++] = static_cast<int>(i);
   for (size_t c = 0; c < n_components; c++) {
     const BlockComponent comp = components_[c];
-    if (comp.moving_blocks < least_blocks ||
-        comp.active_x1 - comp.active_x0 < 2 * kLeastGapColumns + 2)
-      continue;
+    if (!examined(comp)) continue;
     const int x0 = comp.active_x0, width = comp.active_x1 - comp.active_x0;
-    column_profile(runs_of.data() + first[c], first[c + 1] - first[c], x0,
-                   width, count, top, bottom);
+    column_profile(d.runs_of.data() + d.first[c], d.first[c + 1] - d.first[c],
+                   x0, width, d.count, d.top, d.bottom);
     ComponentDivision division =
-        division_of(stretches_of(x0, count, top, bottom, scale), *this);
-    drop_empty_parts(x0, count, division.cuts);
+        division_of(stretches_of(x0, d.count, d.top, d.bottom, scale), *this);
+    drop_empty_parts(x0, d.count, division.cuts);
     if (!division.cuts.empty())
-      split_component(static_cast<int>(c), division, runs_of, first[c],
-                      first[c + 1]);
+      split_component(static_cast<int>(c), division, d.runs_of, d.first[c],
+                      d.first[c + 1]);
   }
 }
 
@@ -253,7 +248,7 @@ void BlockGrid::column_profile(const int *runs, int n_runs, int x0, int width,
   const int x1 = x0 + width, w0 = x0 / 64, n_words = (x1 - 1) / 64 - w0 + 1;
   int n_planes = 1;
   while ((1 << n_planes) <= blocks_y_) n_planes++;
-  std::vector<uint64_t> &planes = profile_planes_;
+  std::vector<uint64_t> &planes = division_scratch_.planes;
   planes.assign(static_cast<size_t>(n_planes + 1) * n_words, 0);
   uint64_t *seen = planes.data() + static_cast<size_t>(n_planes) * n_words;
   count.assign(width, 0);
@@ -310,7 +305,7 @@ int BlockGrid::clear_columns(int x0, int x1, int y0, int y1) const {
     uint64_t moves = 0;
     for (int y = std::max(0, y0); y < std::min(blocks_y_, y1); y++)
       moves |= mover_row(y)[w] & columns;
-    clear += __builtin_popcountll(columns & ~moves);
+    clear += popcount(columns & ~moves);
   }
   return clear;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "bit-rows.hpp"
 #include "reldisp-core.h"
 
 namespace reldisp {
@@ -102,15 +103,6 @@ int last_bit_before(const uint64_t *bits, int end) {
     word = bits[i];
   }
   return i * 64 + 63 - __builtin_clzll(word);
-}
-
-// Inline: without a popcnt instruction in the baseline build GCC calls a
-// library function.
-int popcount(uint64_t w) {
-  w -= (w >> 1) & 0x5555555555555555u;
-  w = (w & 0x3333333333333333u) + ((w >> 2) & 0x3333333333333333u);
-  w = (w + (w >> 4)) & 0x0f0f0f0f0f0f0f0fu;
-  return static_cast<int>((w * 0x0101010101010101u) >> 56);
 }
 
 // The set bits in [from, to).
@@ -447,14 +439,8 @@ uint64_t BlockGrid::moving_block_area(const int (&rect)[4]) const {
   const int first_word = s.whole_begin / 64;
   const int end_word = std::max(first_word, (s.whole_end + 63) / 64);
   uint64_t masks[kMaxGridWords];
-  for (int i = first_word; i < end_word; i++) {
-    const int lo = std::max(s.whole_begin - 64 * i, 0);
-    const int hi = std::min(s.whole_end - 64 * i, 64);
-    masks[i - first_word] =
-        hi <= lo ? 0
-                 : (hi - lo == 64 ? ~uint64_t{0}
-                                  : ((uint64_t{1} << (hi - lo)) - 1) << lo);
-  }
+  for (int i = first_word; i < end_word; i++)
+    masks[i - first_word] = columns_in_word(i, s.whole_begin, s.whole_end);
   uint64_t area = 0;
   for (int by = s.y0 / kBlockSize; by <= (s.y1 - 1) / kBlockSize; by++) {
     const int rows =

@@ -148,7 +148,14 @@ class BlockGrid {
   std::vector<int> scratch_index_;
   std::vector<int> scratch_merge_;
   std::vector<int> scratch_renumber_;
-  std::vector<uint64_t> profile_planes_;  // column_profile()'s
+  // divide_components()'s: the runs grouped by component, the column
+  // profile and the bit planes it is counted in.
+  struct DivisionScratch {
+    std::vector<int> first, runs_of, next;
+    std::vector<int> count, top, bottom;
+    std::vector<uint64_t> planes;
+  };
+  DivisionScratch division_scratch_;
   std::vector<BlockComponent> components_;
 };
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "bit-rows.hpp"
+
 namespace reldisp {
 
 namespace {
@@ -115,7 +117,7 @@ bool ThinBands::mark_thin_columns() {
       columns[i] |= thin & thin << 1 & thin >> 1;
     }
   int thin_columns = 0;
-  for (uint64_t w : columns) thin_columns += __builtin_popcountll(w);
+  for (uint64_t w : columns) thin_columns += popcount(w);
   if (thin_columns < kBandCover * least_span()) return false;
   // Per block from here on; only what the last frame set is cleared.
   const size_t cells = static_cast<size_t>(bx) * by;
@@ -139,9 +141,7 @@ void ThinBands::collect_pieces() {
   auto take = [&](int y, int x0, int x1, int id) {
     uint64_t *row = unvisited_.data() + static_cast<size_t>(y) * nw;
     for (int i = x0 / 64; i * 64 < x1; i++) {
-      uint64_t w = row[i];
-      if (i * 64 < x0) w &= ~uint64_t{0} << (x0 - i * 64);
-      if (x1 - i * 64 < 64) w &= (uint64_t{1} << (x1 - i * 64)) - 1;
+      uint64_t w = row[i] & columns_in_word(i, x0, x1);
       row[i] &= ~w;
       for (; w; w &= w - 1) {
         const int block = y * bx + i * 64 + __builtin_ctzll(w);
