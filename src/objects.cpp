@@ -123,6 +123,14 @@ constexpr double kSameDepthGap = 5.0;
 // times their disparity: 1.3 m for cameras 8 cm apart, two walkers side by
 // side and not one with its arms out.
 constexpr double kSameDepthWidth = 16.0;
+// Nor are two pieces one mover when the gap between them is narrower than
+// the wider piece and the smaller is at least this share of the taller's
+// height: two arms beside a still torso lie further apart than either
+// swings wide (1.3-3 times in the `two` scenario's near figure), and a hand
+// held out beside a body is a fraction of its height (20 rows of 150 in
+// core/matching/cut-region-not-a-size).  On the plaza footage at 16 px, 217
+// of the 340 joins of pieces were of people walking side by side.
+constexpr double kPieceHeightShare = 0.25;
 
 // The disparity a pair of regions suggests: from an extremity pair clear of
 // the borders where there is one, else from the centres.
@@ -348,7 +356,9 @@ bool sides_agree(const RegionMatch &m) {
 
 // Neighbouring objects at the same depth, sharing rows and close beside
 // each other, are the pieces of one mover (two swinging arms beside a still
-// torso): one object.
+// torso): one object.  Two that are close beside each other for their
+// widths, and alike enough in height to be a mover each, are two movers
+// side by side.
 void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
                       const ReldispRegion *right,
                       std::vector<RegionMatch> &matches) {
@@ -367,6 +377,8 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
     const double wa = size_of(a), wb = size_of(b);
     const double shorter =
         std::max(1.0, std::min(a.left.y1 - a.left.y0, b.left.y1 - b.left.y0));
+    const double taller =
+        std::max(a.left.y1 - a.left.y0, b.left.y1 - b.left.y0);
     const double overlap =
         std::min(a.left.y1, b.left.y1) - std::max(a.left.y0, b.left.y0);
     const double gap = b.left.x0 - a.left.x1;
@@ -388,7 +400,10 @@ void merge_same_depth(const ReldispParams &params, const ReldispRegion *left,
     // either view, they are not one mover's pieces.
     const bool divided = a.left.right_divided || a.right.right_divided ||
                          b.left.left_divided || b.right.left_divided;
-    if (!same_depth || !beside || divided) {
+    const bool side_by_side =
+        gap < std::max(a.left.x1 - a.left.x0, b.left.x1 - b.left.x0) &&
+        shorter >= kPieceHeightShare * taller;
+    if (!same_depth || !beside || divided || side_by_side) {
       k++;
       continue;
     }

@@ -16,10 +16,13 @@ core_suites = {
   'objects' : ['test-objects.cpp', 300, [
     'two-figures', 'crossing', 'smoothing', 'calibrate-convergent',
     'calibrate-two-points', 'vertical-offset-estimate',
-    'vertical-offset-used', 'unmatched-region',
-    'far-disparity', 'stacked-movers-apart', 'ambiguous-partner-refused',
+    'vertical-offset-used', 'far-disparity',
+  ]],
+  'matching' : ['test-matching.cpp', 60, [
+    'unmatched-region', 'stacked-movers-apart', 'ambiguous-partner-refused',
     'side-by-side-divided', 'side-by-side-across-a-gap',
-    'side-by-side-at-one-depth-apart', 'side-by-side-at-two-depths',
+    'side-by-side-at-one-depth-apart', 'side-by-side-at-one-depth-near',
+    'side-by-side-at-two-depths',
     'near-edge-alone-paired', 'one-pair-trimmed-to-its-depth',
     'misplaced-together-refused', 'agreeing-pair-placed-further-dropped',
     'sliver-not-paired', 'pairs-agree-within-a-pixel',
