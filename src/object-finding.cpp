@@ -291,6 +291,16 @@ bool apart_from_pairs(const ReldispObject *own, int n, double disparity) {
   return true;
 }
 
+// Ends side (0 left, 1 right) of o's boxes in both views where o now
+// ends, at a side of the picture (at_border) or not; no longer at a
+// division of the motion, which ended the region it came from.
+void end_side(ReldispObject &o, int side, int at_border) {
+  for (ReldispCameraMotion *box : {&o.left, &o.right}) {
+    (side == 0 ? box->left_at_border : box->right_at_border) = at_border;
+    (side == 0 ? box->left_divided : box->right_divided) = 0;
+  }
+}
+
 // A mover at its own depth inside a region that holds others (a near
 // walker with farther figures sticking out on both sides, or a region the
 // other view splits otherwise and nothing matched): the region's
@@ -347,10 +357,8 @@ bool measure_run(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
   inner.left.x1 = edges[1];
   inner.right.x0 = edges[0] - refined[0];
   inner.right.x1 = edges[1] - refined[1];
-  inner.left.left_at_border = inner.right.left_at_border = at_border[0];
-  inner.left.right_at_border = inner.right.right_at_border = at_border[1];
-  inner.left.left_divided = inner.right.left_divided = 0;
-  inner.left.right_divided = inner.right.right_divided = 0;
+  end_side(inner, 0, at_border[0]);
+  end_side(inner, 1, at_border[1]);
   inner.leftmost_disparity = refined[0];
   inner.rightmost_disparity = refined[1];
   inner.leftmost_valid = found[0];
@@ -465,9 +473,10 @@ bool pairs_borne(ObjectFinding &f, const ReldispObject &o) {
 // plaza footage with the views exposed differently such pairs read
 // 13-27 px off), nor without the track (a walker's two pairs parted by a
 // time offset not yet known were split, and the offset never known).
+// The caller has asked pairs_part() and pairs_borne(), as for
+// divide_at_gap().
 bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
                          ReldispObject &farther) {
-  if (!pairs_part(o) || !pairs_borne(f, o)) return false;
   const int nearer = o.leftmost_disparity < o.rightmost_disparity ? 1 : 0;
   const double d[2] = {o.leftmost_disparity, o.rightmost_disparity};
   // Two pairs apart may also be one mover's, seen by cameras whose time
@@ -503,10 +512,10 @@ bool split_farther_mover(ObjectFinding &f, int width, ReldispObject &o,
 // the left view's region shows no motion across a few columns between
 // them and the strips bear out both pairs: two movers that growing the
 // moving blocks joined across the gap, cut in it.  Not on pairs the strips
-// say nothing of, as split_farther_mover.
+// say nothing of, as split_farther_mover.  The caller has asked
+// pairs_part() and pairs_borne(), once for both.
 bool divide_at_gap(ObjectFinding &f, const reldisp::RegionMatch &m, int width,
                    ReldispObject &o, ReldispObject &right_one) {
-  if (!pairs_part(o) || !pairs_borne(f, o)) return false;
   double gap_x0, gap_x1;
   if (!f.depth_check.gap(m.left, o.left.x0, o.left.x1, gap_x0, gap_x1) ||
       gap_x0 <= o.left.x0 || gap_x1 >= o.left.x1)
@@ -558,14 +567,12 @@ void trim_to_reach(ObjectFinding &f, ReldispObject &o) {
     o.left.x1 = cut;
     o.right.x1 = cut - d;
     o.rightmost_disparity = d;
-    o.left.right_at_border = o.right.right_at_border = 0;
-    o.left.right_divided = o.right.right_divided = 0;
+    end_side(o, 1, 0);
   } else {
     o.left.x0 = cut;
     o.right.x0 = cut - d;
     o.leftmost_disparity = d;
-    o.left.left_at_border = o.right.left_at_border = 0;
-    o.left.left_divided = o.right.left_divided = 0;
+    end_side(o, 0, 0);
   }
 }
 
@@ -668,7 +675,8 @@ void find_objects(ObjectFinding &f, int width, int64_t timestamp,
         evidence[n] = evidence[n - 1];
         pieces_left[n] = pieces_right[n] = 0;
         n++;
-      } else if (together && n < RELDISP_MAX_OBJECTS &&
+      } else if (together && n < RELDISP_MAX_OBJECTS && pairs_part(o) &&
+                 pairs_borne(f, o) &&
                  (divide_at_gap(f, m, width, o, result->objects[n]) ||
                   split_farther_mover(f, width, o, result->objects[n]))) {
         evidence[n] = evidence[n - 1];
