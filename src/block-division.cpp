@@ -44,6 +44,15 @@ constexpr double kPassingCover = 0.75;
 // with nothing moving in them (a narrower gap is a fold of one outline).
 constexpr double kAlikeHeight = 0.6;
 constexpr int kLeastGapColumns = 2;
+// Or, with nothing at all moving between them, when the shorter is this
+// much of the taller's height and at least kBodyWidth times as wide as it
+// is high: a body of its own (a walker beside two walking one behind the
+// other, whose outlines make one body twice its height), where a limb
+// swung clear of its body is as tall but far narrower (at 0.45 of the
+// height without the width asked, the `two` scenario's far figure was
+// divided from itself).
+constexpr double kBesideHeight = 0.45;
+constexpr double kBodyWidth = 0.25;
 
 // A stretch of a component's columns, all thin or none; the moving blocks
 // in it and the rows they span.
@@ -163,7 +172,12 @@ ComponentDivision division_of(const std::vector<Stretch> &stretches,
     }
     if (!before || !after) continue;
     const int shorter = std::min(before->height(), after->height());
-    if (shorter < kAlikeHeight * reach) continue;
+    const Stretch &smaller =
+        before->height() <= after->height() ? *before : *after;
+    const bool body_beside =
+        t.blocks == 0 && shorter >= kBesideHeight * reach &&
+        smaller.x1 - smaller.x0 >= kBodyWidth * smaller.height();
+    if (shorter < kAlikeHeight * reach && !body_beside) continue;
     // Two legs are alike too, but the body they bear stands over the gap
     // between them (in a component of its own where it barely moves): two
     // movers have nothing over it as far up again as they are tall.

@@ -56,8 +56,9 @@ core_suites = {
     'runs-short-mover-in-tall-region',
   ]],
   'division' : ['test-division.cpp', 60, [
-    'side-by-side-divided', 'tape-passing-a-mover', 'arm-stays-with-its-body',
-    'hand-beside-a-body-stays',
+    'side-by-side-divided', 'beside-a-taller-one-divided',
+    'tape-passing-a-mover', 'arm-stays-with-its-body',
+    'hand-beside-a-body-stays', 'limb-beside-a-body-stays',
   ]],
   'shape' : ['test-shape.cpp', 60, [
     'at-disparity', 'narrow-pairs-from-shape',

@@ -56,14 +56,11 @@ void assert_one_undivided_object(const ReldispResult &r) {
   g_assert_cmpuint(r.n_objects, ==, 1);
 }
 
-// Two textured movers of one height at one depth (6 px), 10 px apart:
-// growing the moving blocks joins them (one region each view before).
-// Alike, with no motion between them, they are two movers: two regions in
-// each view, divided from each other, two objects at 6 px, each measured
-// on its outer side; the inner sides end at the division, not at a mover.
-void test_side_by_side_divided() {
-  const Fill b{60, 100, 40, 160, 120, 1}, a{110, 150, 40, 160, 150, 2};
-  const ReldispResult r = analyse_at({b, a}, 6);
+// Two regions in each view, divided from each other, and two valid
+// objects at 6 px, each measured on its outer side and at most width px
+// wide (give or take a block); the inner sides end at the division, not
+// at a mover.  The left mover starts left of x = 80.
+void assert_divided_in_two(const ReldispResult &r, double width) {
   log_result(r);
   for (int c = 0; c < 2; c++) {
     g_assert_cmpuint(r.n_regions[c], ==, 2);
@@ -81,9 +78,28 @@ void test_side_by_side_divided() {
     const bool left_one = o.left.x0 < 80.0;
     g_assert_true(left_one ? o.leftmost_valid && !o.rightmost_valid
                            : o.rightmost_valid && !o.leftmost_valid);
-    g_assert_cmpfloat(o.left.x1 - o.left.x0, <=, 40.0 + 8.0);
+    g_assert_cmpfloat(o.left.x1 - o.left.x0, <=, width + 8.0);
   }
   g_assert_cmpint(valid, ==, 2);
+}
+
+// Two textured movers of one height at one depth (6 px), 10 px apart:
+// growing the moving blocks joins them (one region each view before).
+// Alike, with no motion between them, they are two movers.
+void test_side_by_side_divided() {
+  const Fill b{60, 100, 40, 160, 120, 1}, a{110, 150, 40, 160, 150, 2};
+  assert_divided_in_two(analyse_at({b, a}, 6), 40.0);
+}
+
+// A mover 80 px tall and 40 px wide 10 px beside one 160 px tall, nothing
+// moving between them (on the plaza footage, a walker beside two walking
+// one behind the other, whose outlines make one): half the taller's
+// height, and half as wide as it is high, it is a body of its own, and
+// they are two.  Before, with three fifths of the height asked, one
+// region and one object over both.
+void test_beside_a_taller_one_divided() {
+  const Fill b{60, 100, 80, 160, 120, 1}, a{110, 150, 40, 200, 150, 2};
+  assert_divided_in_two(analyse_at({b, a}, 6), 40.0);
 }
 
 // A thin tape (8 px high) running 140 px from a mover 120 px tall, further
@@ -133,11 +149,25 @@ void test_hand_beside_a_body_stays() {
   g_assert_cmpfloat_with_epsilon(r.objects[0].left.x0, 130.0, 1.0);
 }
 
+// An arm hanging 8 px beside a body, half its height but 12 px wide: as
+// tall as a body beside a taller one, but far narrower than it is long,
+// a limb: one region with the body, undivided.
+void test_limb_beside_a_body_stays() {
+  const Fill arm{130, 142, 40, 100, 150, 7}, body{150, 190, 40, 160, 120, 8};
+  const ReldispResult r = analyse_at({arm, body}, 6);
+  assert_one_undivided_object(r);
+  g_assert_cmpfloat_with_epsilon(r.objects[0].left.x0, 130.0, 1.0);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
   g_test_init(&argc, &argv, nullptr);
   g_test_add_func("/division/side-by-side-divided", test_side_by_side_divided);
+  g_test_add_func("/division/beside-a-taller-one-divided",
+                  test_beside_a_taller_one_divided);
+  g_test_add_func("/division/limb-beside-a-body-stays",
+                  test_limb_beside_a_body_stays);
   g_test_add_func("/division/tape-passing-a-mover", test_tape_passing_a_mover);
   g_test_add_func("/division/arm-stays-with-its-body",
                   test_arm_stays_with_its_body);

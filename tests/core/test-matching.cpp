@@ -168,14 +168,14 @@ void test_side_by_side_divided() {
 // cannot tell 3 and 4 reduced px apart.  The columns without motion
 // between them divide them: each is an object at its own disparity, its
 // box up to its side of the gap.  Without it the region was one object at
-// the nearer one's pair, its box over both.  A is half B's height, so the
-// motion is not divided before (two movers alike in height are:
-// core/division/side-by-side-divided).
+// the nearer one's pair, its box over both.  A is 0.4 of B's height, so
+// the motion is not divided before (two movers alike in height are, and a
+// mover half another's height beside it: core/division/).
 void test_side_by_side_across_a_gap() {
   // B at disparity 6 on the left, A at 8 on the right; each box ends at
   // its side of the gap [150, 160) in the left view, give or take a
   // reduced column.
-  assert_cut_in_two(analyse_side_by_side(80, 150, 6, 160, 220, 8, 100),
+  assert_cut_in_two(analyse_side_by_side(80, 150, 6, 160, 220, 8, 112),
                     {6.0, 8.0}, {80.0, 220.0}, {150.0, 160.0}, 2.0);
 }
 
