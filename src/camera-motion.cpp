@@ -48,6 +48,11 @@ constexpr double kDarkLevel = 32.0;
 // own when at least this many rows high (px).
 constexpr double kLeastDividedRows = 16.0;
 
+// A frame whose automatic pixel threshold is under this share of the
+// median of the recent frames' is quieter than the camera: a compressed
+// frame whose codec copied most blocks unchanged from the one before.
+constexpr double kQuietFrameShare = 0.5;
+
 }  // namespace
 
 namespace {
@@ -64,6 +69,8 @@ void copy_rows(const ReldispPlane &frame, std::vector<uint8_t> &pixels) {
 }  // namespace
 
 void CameraMotion::reset() {
+  recent_count_ = 0;
+  recent_next_ = 0;
   have_reference_ = false;
   have_held_ = false;
   reference_borrowed_ = false;
@@ -203,7 +210,31 @@ CameraNoise CameraMotion::measure_noise(const ReldispPlane &frame,
                         levels.block_deviation;
   noise.block_threshold =
       std::min(noise.threshold, std::max(0.5 * noise.threshold, block_noise));
+  if (settings.threshold <= 0) hold_through_quiet_frame(noise);
   return noise;
+}
+
+// A frame whose codec copied most blocks from the one before measures next
+// to no noise, and a threshold from it lets the few blocks it did code
+// through as motion: on the plaza footage 95 of 795 frames measured the
+// floor of 4 grey levels where the others measured 14, and in them specks
+// joined seven people into two regions.  Such a frame takes the thresholds
+// of the median of the recent frames (its own among them); a camera that
+// grew quieter (more light) is followed once half of them are.
+void CameraMotion::hold_through_quiet_frame(CameraNoise &noise) {
+  recent_thresholds_[recent_next_] = {noise.threshold, noise.block_threshold};
+  recent_next_ = (recent_next_ + 1) % kRecentFrames;
+  recent_count_ = std::min(recent_count_ + 1, kRecentFrames);
+  std::array<HeldThresholds, kRecentFrames> sorted = recent_thresholds_;
+  const auto middle = sorted.begin() + recent_count_ / 2;
+  std::nth_element(sorted.begin(), middle, sorted.begin() + recent_count_,
+                   [](const HeldThresholds &a, const HeldThresholds &b) {
+                     return a.pixel < b.pixel;
+                   });
+  if (noise.threshold < kQuietFrameShare * middle->pixel) {
+    noise.threshold = middle->pixel;
+    noise.block_threshold = middle->block;
+  }
 }
 
 void share_thresholds(const MotionSettings &settings, CameraNoise (&noise)[2]) {

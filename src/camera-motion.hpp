@@ -10,6 +10,7 @@
 
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -109,6 +110,9 @@ class CameraMotion {
   double automatic_threshold(const NoiseLevels &levels,
                              double noise_factor) const;
   FramePair pair_with(const ReldispPlane &frame) const;
+  // Keeps noise's automatic thresholds among the recent frames' and, for a
+  // frame far quieter than they were, gives it theirs.
+  void hold_through_quiet_frame(CameraNoise &noise);
   // Each component's pixel box, with room for the filter and the sub-pixel
   // search, and which of them overlap.
   void make_boxes();
@@ -126,6 +130,15 @@ class CameraMotion {
   std::vector<uint8_t> next_reference_;
   bool have_held_ = false;
   std::vector<uint8_t> held_;
+
+  // The automatic thresholds of the last frames measured, a ring.
+  struct HeldThresholds {
+    double pixel, block;
+  };
+  static constexpr int kRecentFrames = 9;
+  std::array<HeldThresholds, kRecentFrames> recent_thresholds_{};
+  int recent_count_ = 0;
+  int recent_next_ = 0;
 
   FramePair last_pair_{};
   MotionFilter filter_;

@@ -4,7 +4,7 @@ core_suites = {
   'core' : ['test-core.cpp', 300, [
     'params', 'bad-input', 'size-change-resets', 'time-resets',
     'edges-at-known-positions', 'against-reference', 'shifted-textures',
-    'static-noise', 'border', 'vertical-offset', 'distance', 'stale-camera',
+    'static-noise', 'copied-frame-keeps-threshold', 'border', 'vertical-offset', 'distance', 'stale-camera',
     'kept-frames', 'masks', 'independent-instances', 'no-motion',
     'min-pixels',
     'static-noise-10000', 'top-bottom-borders',

@@ -451,12 +451,18 @@ void test_shifted_textures() {
   }
 }
 
-void test_static_noise_gives_no_report() {
-  const int width = 320, height = 240;
-  Analyzer a;
+// A still textured wall, width x height.
+Image still_wall(int width, int height) {
   Texture wall(3, 120, 50, 8);
   Image clean(width, height);
   synthetic::render(clean, &wall, 0, {0, 0, 0, 0}, nullptr, 0);
+  return clean;
+}
+
+void test_static_noise_gives_no_report() {
+  const int width = 320, height = 240;
+  Analyzer a;
+  const Image clean = still_wall(width, height);
   std::mt19937 rng(2024);
   Image left(width, height), right(width, height);
   int valid = 0;
@@ -475,6 +481,51 @@ void test_static_noise_gives_no_report() {
     }
   }
   g_assert_cmpint(valid, ==, 0);
+}
+
+// Compressed video: a frame whose codec copied most blocks from the one
+// before, coding afresh only a few (here 8 patches of 12x12 px, their
+// noise new).  Measured alone it has next to no noise, and its threshold
+// at the floor let the patches through as motion; it keeps the thresholds
+// of the frames before, and nothing moves in any frame.
+void test_copied_frame_keeps_threshold() {
+  const int width = 320, height = 240;
+  Analyzer a;
+  const Image clean = still_wall(width, height);
+  std::mt19937 rng(2026);
+  Image views[2] = {Image(width, height), Image(width, height)};
+  std::vector<double> thresholds;
+  int regions = 0, copied_frames = 0;
+  for (int frame = 0; frame <= 120; frame++) {
+    const bool copied = frame % 4 == 3;
+    for (Image &v : views) {
+      if (copied) {
+        Image fresh = clean;
+        synthetic::add_noise(fresh, 3.0, rng);
+        for (int k = 0; k < 8; k++) {
+          const int x0 = 20 + 36 * k, y0 = 40 + 20 * (k % 4);
+          for (int y = y0; y < y0 + 12; y++)
+            std::memcpy(v.row(y) + x0, fresh.row(y) + x0, 12);
+        }
+      } else {
+        v = clean;
+        synthetic::add_noise(v, 3.0, rng);
+      }
+    }
+    const ReldispResult r = a.process(views[0], views[1], frame * kFrameNs);
+    if (frame == 0) continue;
+    regions +=
+        r.n_regions[RELDISP_CAMERA_LEFT] + r.n_regions[RELDISP_CAMERA_RIGHT];
+    if (copied) {
+      copied_frames++;
+      g_assert_cmpfloat(r.cameras[RELDISP_CAMERA_LEFT].threshold, >=,
+                        0.8 * median(thresholds));
+    } else {
+      thresholds.push_back(r.cameras[RELDISP_CAMERA_LEFT].threshold);
+    }
+  }
+  g_assert_cmpint(copied_frames, ==, 30);
+  g_assert_cmpint(regions, ==, 0);
 }
 
 void test_border_invalidates_pair() {
@@ -891,6 +942,8 @@ int main(int argc, char **argv) {
   g_test_add_func("/core/against-reference", test_against_reference);
   g_test_add_func("/core/shifted-textures", test_shifted_textures);
   g_test_add_func("/core/static-noise", test_static_noise_gives_no_report);
+  g_test_add_func("/core/copied-frame-keeps-threshold",
+                  test_copied_frame_keeps_threshold);
   g_test_add_func("/core/border", test_border_invalidates_pair);
   g_test_add_func("/core/vertical-offset", test_vertical_offset_and_mismatch);
   g_test_add_func("/core/distance", test_distance_formulas);
