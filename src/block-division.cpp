@@ -171,9 +171,9 @@ ComponentDivision division_of(const std::vector<Stretch> &stretches,
       continue;
     }
     if (!before || !after) continue;
-    const int shorter = std::min(before->height(), after->height());
     const Stretch &smaller =
         before->height() <= after->height() ? *before : *after;
+    const int shorter = smaller.height();
     const bool body_beside =
         t.blocks == 0 && shorter >= kBesideHeight * reach &&
         smaller.x1 - smaller.x0 >= kBodyWidth * smaller.height();
